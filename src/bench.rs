@@ -26,6 +26,9 @@ pub struct BenchResult {
     pub particle_steps_per_second: f64,
     pub neighbours_per_particle: f64,
     pub bytes_per_particle: usize,
+    /// every heap array the solver holds after the timed steps (lists, ghosts, scratch) per
+    /// particle
+    pub memory_bytes_per_particle: f64,
     pub threads: usize,
 }
 
@@ -116,6 +119,7 @@ where
         particle_steps_per_second: np as f64 * steps as f64 / secs,
         neighbours_per_particle: nb.iter().sum::<f64>() / nb.len().max(1) as f64,
         bytes_per_particle: sim.bytes_per_particle(),
+        memory_bytes_per_particle: sim.memory_bytes() as f64 / np as f64,
         threads: rayon::current_num_threads(),
     }
 }

@@ -249,7 +249,7 @@ fn main() -> ExitCode {
         } => {
             threads(t);
             println!(
-                "{:<36} {:>9} {:<10} {:>5} {:>6} {:>8} {:>9} {:>14} {:>8} {:>6}",
+                "{:<36} {:>9} {:<10} {:>5} {:>6} {:>8} {:>9} {:>14} {:>8} {:>6} {:>7}",
                 "case",
                 "particles",
                 "search",
@@ -259,11 +259,12 @@ fn main() -> ExitCode {
                 "seconds",
                 "p-steps/s",
                 "nbrs",
-                "B/part"
+                "B/part",
+                "B total"
             );
             let rows = bench::run(quick, |r| {
                 println!(
-                    "{:<36} {:>9} {:<10} {:>5} {:>6} {:>8} {:>9.3} {:>14.4e} {:>8.1} {:>6}",
+                    "{:<36} {:>9} {:<10} {:>5} {:>6} {:>8} {:>9.3} {:>14.4e} {:>8.1} {:>6} {:>7.0}",
                     r.case,
                     r.particles,
                     r.search,
@@ -273,7 +274,8 @@ fn main() -> ExitCode {
                     r.seconds,
                     r.particle_steps_per_second,
                     r.neighbours_per_particle,
-                    r.bytes_per_particle
+                    r.bytes_per_particle,
+                    r.memory_bytes_per_particle
                 )
             });
             if let Some(j) = json {

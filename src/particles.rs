@@ -175,6 +175,42 @@ impl<const D: usize> Particles<D> {
         ap(&mut self.flow, order);
     }
 
+    /// Heap bytes the particle arrays hold now (capacity, ghosts included).
+    pub fn heap_bytes(&self) -> usize {
+        heap_bytes(&self.x)
+            + heap_bytes(&self.v)
+            + heap_bytes(&self.m)
+            + heap_bytes(&self.rho)
+            + heap_bytes(&self.e)
+            + heap_bytes(&self.p)
+            + heap_bytes(&self.c)
+            + heap_bytes(&self.h)
+            + heap_bytes(&self.s)
+            + heap_bytes(&self.r)
+            + heap_bytes(&self.dp)
+            + heap_bytes(&self.mat)
+            + heap_bytes(&self.body)
+            + heap_bytes(&self.ghost_src)
+            + heap_bytes(&self.ghost_tf)
+            + heap_bytes(&self.ghost_parent)
+            + heap_bytes(&self.id)
+            + heap_bytes(&self.fixed)
+            + heap_bytes(&self.eps_p)
+            + heap_bytes(&self.eps_p_rate)
+            + heap_bytes(&self.temp)
+            + heap_bytes(&self.damage)
+            + heap_bytes(&self.rho0)
+            + heap_bytes(&self.h0)
+            + heap_bytes(&self.e0)
+            + heap_bytes(&self.a)
+            + heap_bytes(&self.drho)
+            + heap_bytes(&self.de)
+            + heap_bytes(&self.ds)
+            + heap_bytes(&self.a_wall)
+            + heap_bytes(&self.xsph)
+            + heap_bytes(&self.flow)
+    }
+
     /// Approximate bytes held per owned particle (all arrays, ghosts excluded).
     pub fn bytes_per_particle() -> usize {
         let v = std::mem::size_of::<V<D>>();
@@ -183,4 +219,9 @@ impl<const D: usize> Particles<D> {
         // mat body id
         5 * v + 17 * 8 + 3 * s + 2 + 4 + 4 + 1
     }
+}
+
+/// Heap bytes of a vector's allocation.
+pub fn heap_bytes<T>(v: &Vec<T>) -> usize {
+    v.capacity() * std::mem::size_of::<T>()
 }

@@ -697,6 +697,8 @@ pub fn run_with(sc: &Scenario, opts: &RunOptions, ctl: &RunControl) -> Result<Ru
             "wall_time_s": result.wall_seconds,
             "particle_steps_per_second": result.particles as f64 * result.steps as f64 / result.wall_seconds.max(1e-9),
             "threads": rayon::current_num_threads(),
+            "memory_bytes": sim.memory_bytes(),
+            "memory_bytes_per_particle": sim.memory_bytes() as f64 / result.particles.max(1) as f64,
             "energy": {
                 "initial": result.initial.total(),
                 "final": result.last.total(),

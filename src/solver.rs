@@ -11,7 +11,7 @@ use crate::kernel::Kernel;
 use crate::material::{Material, TemperatureModel};
 use crate::neighbours::{self, CellGrid, NeighbourList, SearchKind};
 use crate::output::Frame;
-use crate::particles::Particles;
+use crate::particles::{heap_bytes, Particles};
 use crate::sph::{self, Correction, Dissipation, Forces, Rates};
 use rayon::prelude::*;
 use std::marker::PhantomData;
@@ -286,6 +286,28 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         self.ps.n
     }
 
+    /// Heap bytes the solver holds now: particle arrays (ghosts included), neighbour lists,
+    /// cell grid, rates, forces, the half-step copies and the Verlet reference positions.
+    pub fn memory_bytes(&self) -> usize {
+        self.ps.heap_bytes()
+            + self.grid.heap_bytes()
+            + self.nl.heap_bytes()
+            + self.cross.heap_bytes()
+            + heap_bytes(&self.contact)
+            + heap_bytes(&self.rates)
+            + heap_bytes(&self.corr)
+            + heap_bytes(&self.forces)
+            + heap_bytes(&self.force_pre)
+            + heap_bytes(&self.x_build)
+            + heap_bytes(&self.h_build)
+            + heap_bytes(&self.counts)
+            + heap_bytes(&self.live)
+            + heap_bytes(&self.v_half)
+            + heap_bytes(&self.rho_half)
+            + heap_bytes(&self.e_half)
+            + heap_bytes(&self.s_half)
+    }
+
     /// Reorder owned particles by grid cell so that neighbours sit close in memory.
     fn sort_for_locality(&mut self) {
         // the particle indices change: the lists and ghosts are made again
@@ -451,33 +473,48 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             self.contact.clear();
         }
         let ps = &mut self.ps;
-        for i in 0..n {
-            let f = &self.forces[i];
-            let r = &self.rates[i];
-            let mut a = f.a;
-            let mut de = f.de;
-            if let Some(c) = self.contact.get(i) {
-                a += c.a_rep + c.a_visc;
-                de += c.de + c.de_rep;
-            }
-            let mut aw = V::<D>::ZERO;
-            for pl in &self.planes {
-                if matches!(
-                    pl.kind,
-                    boundary::WallKind::Repulsive | boundary::WallKind::Both
-                ) {
-                    let ar = boundary::repulsion_accel(pl, &ps.x[i]);
-                    a += ar;
-                    aw += ar;
+        let (forces, rates, contact, planes, x) = (
+            &self.forces,
+            &self.rates,
+            &self.contact,
+            &self.planes,
+            &ps.x,
+        );
+        (
+            ps.a[..n].par_iter_mut(),
+            ps.a_wall[..n].par_iter_mut(),
+            ps.drho[..n].par_iter_mut(),
+            ps.de[..n].par_iter_mut(),
+            ps.ds[..n].par_iter_mut(),
+            ps.xsph[..n].par_iter_mut(),
+        )
+            .into_par_iter()
+            .with_min_len(1024)
+            .enumerate()
+            .for_each(|(i, (a, a_wall, drho, de, ds, xsph))| {
+                let (f, r) = (&forces[i], &rates[i]);
+                *a = f.a;
+                *de = f.de;
+                if let Some(c) = contact.get(i) {
+                    *a += c.a_rep + c.a_visc;
+                    *de += c.de + c.de_rep;
                 }
-            }
-            ps.a[i] = a;
-            ps.a_wall[i] = aw;
-            ps.drho[i] = r.drho;
-            ps.de[i] = de;
-            ps.ds[i] = r.ds;
-            ps.xsph[i] = r.xsph;
-        }
+                let mut aw = V::<D>::ZERO;
+                for pl in planes {
+                    if matches!(
+                        pl.kind,
+                        boundary::WallKind::Repulsive | boundary::WallKind::Both
+                    ) {
+                        let ar = boundary::repulsion_accel(pl, &x[i]);
+                        *a += ar;
+                        aw += ar;
+                    }
+                }
+                *a_wall = aw;
+                *drho = r.drho;
+                *ds = r.ds;
+                *xsph = r.xsph;
+            });
     }
 
     /// The time step the current state allows.
@@ -592,22 +629,34 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             self.e_half.extend_from_slice(&ps.e[..n]);
             self.s_half.clear();
             self.s_half.extend_from_slice(&ps.s[..n]);
-            for i in 0..n {
-                if !ps.fixed[i] {
-                    ps.v[i] += ps.a[i] * hdt;
-                }
-                ps.e[i] += ps.de[i] * hdt;
-                if self.settings.density == DensityMode::Continuity {
-                    ps.rho[i] += ps.drho[i] * hdt;
-                }
-                ps.s[i] = ps.s[i].add(&ps.ds[i].scale(hdt));
-                // the predicted stress stays on or inside the yield surface of the last return
-                // (its plastic strain is booked by the return at the end of the step)
-                let q = ps.s[i].von_mises();
-                if q > ps.flow[i] {
-                    ps.s[i] = ps.s[i].scale(ps.flow[i] / q);
-                }
-            }
+            let continuity = self.settings.density == DensityMode::Continuity;
+            let (fixed, acc, drho, de, ds, flow) =
+                (&ps.fixed, &ps.a, &ps.drho, &ps.de, &ps.ds, &ps.flow);
+            (
+                ps.v[..n].par_iter_mut(),
+                ps.e[..n].par_iter_mut(),
+                ps.rho[..n].par_iter_mut(),
+                ps.s[..n].par_iter_mut(),
+            )
+                .into_par_iter()
+                .with_min_len(1024)
+                .enumerate()
+                .for_each(|(i, (v, e, rho, s))| {
+                    if !fixed[i] {
+                        *v += acc[i] * hdt;
+                    }
+                    *e += de[i] * hdt;
+                    if continuity {
+                        *rho += drho[i] * hdt;
+                    }
+                    *s = s.add(&ds[i].scale(hdt));
+                    // the predicted stress stays on or inside the yield surface of the last
+                    // return (its plastic strain is booked by the return at the end of the step)
+                    let q = s.von_mises();
+                    if q > flow[i] {
+                        *s = s.scale(flow[i] / q);
+                    }
+                });
         }
         self.evaluate();
         let mut dt = self.compute_dt();
@@ -699,21 +748,26 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
                     *h = h0[i] * (rho_ref[i] / *rho).powf(1.0 / D as f64);
                 }
             });
-        for i in 0..n {
-            let step = ps.v[i] + ps.xsph[i];
-            ps.x[i] += step * dt;
-            // a particle that crossed a mirror plane is reflected back (its image would coincide
-            // with it and the pair force vanish there: the kernel gradient is zero at r = 0)
-            for pl in &self.planes {
-                if pl.makes_ghosts() && pl.distance(&ps.x[i]) < 0.0 {
-                    ps.x[i] = pl.mirror_point(&ps.x[i]);
-                    let vn = ps.v[i].dot(pl.normal);
-                    if vn < 0.0 {
-                        ps.v[i] -= pl.normal * (2.0 * vn);
+        let (planes, xsph) = (&self.planes, &ps.xsph);
+        ps.x[..n]
+            .par_iter_mut()
+            .zip(ps.v[..n].par_iter_mut())
+            .with_min_len(1024)
+            .enumerate()
+            .for_each(|(i, (x, v))| {
+                *x += (*v + xsph[i]) * dt;
+                // a particle that crossed a mirror plane is reflected back (its image would
+                // coincide with it and the pair force vanish there: grad W is zero at r = 0)
+                for pl in planes {
+                    if pl.makes_ghosts() && pl.distance(x) < 0.0 {
+                        *x = pl.mirror_point(x);
+                        let vn = v.dot(pl.normal);
+                        if vn < 0.0 {
+                            *v -= pl.normal * (2.0 * vn);
+                        }
                     }
                 }
-            }
-        }
+            });
         self.time += dt;
         self.step += 1;
         self.check()
@@ -833,6 +887,8 @@ pub trait Simulation: Send {
     fn geometry(&self) -> &'static str;
     fn kernel(&self) -> &'static str;
     fn bytes_per_particle(&self) -> usize;
+    /// Heap bytes the solver holds now (all its arrays and lists)
+    fn memory_bytes(&self) -> usize;
     /// The persistent state (`crate::checkpoint` format, no run section).
     fn save_checkpoint(&self) -> Vec<u8>;
     /// Restore a `save_checkpoint` (or run driver) file; refuses a wrong magic, version,
@@ -876,6 +932,9 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Simulation for Solver<D, G, K> {
     }
     fn bytes_per_particle(&self) -> usize {
         Particles::<D>::bytes_per_particle()
+    }
+    fn memory_bytes(&self) -> usize {
+        Solver::memory_bytes(self)
     }
     fn save_checkpoint(&self) -> Vec<u8> {
         let counts: Vec<u32> = (0..self.ps.n).map(|i| self.nl_count(i) as u32).collect();

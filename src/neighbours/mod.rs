@@ -5,6 +5,7 @@
 //! identical whatever the thread count.
 
 use crate::geometry::V;
+use crate::particles::heap_bytes;
 use rayon::prelude::*;
 
 /// The pair test of every search and of every pair loop: squared distance `r2` inside
@@ -31,6 +32,10 @@ impl NeighbourList {
     }
     pub fn len(&self) -> usize {
         self.start.len().saturating_sub(1)
+    }
+    /// Heap bytes of the list's allocations.
+    pub fn heap_bytes(&self) -> usize {
+        heap_bytes(&self.start) + heap_bytes(&self.idx)
     }
     pub fn is_empty(&self) -> bool {
         self.len() == 0
@@ -75,6 +80,13 @@ pub struct CellGrid<const D: usize> {
     /// particle indices sorted by cell, ascending index within a cell
     sorted: Vec<u32>,
     cell_of: Vec<u32>,
+}
+
+impl<const D: usize> CellGrid<D> {
+    /// Heap bytes of the grid's allocations.
+    pub fn heap_bytes(&self) -> usize {
+        heap_bytes(&self.cell_start) + heap_bytes(&self.sorted) + heap_bytes(&self.cell_of)
+    }
 }
 
 impl<const D: usize> Default for CellGrid<D> {
