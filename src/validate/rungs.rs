@@ -858,6 +858,14 @@ fn oscillating_plate(quick: bool, out: Option<&Path>) -> Result<Vec<RungResult>,
 /// Lf and face diameter (m) of the 42CrMo4 rz bar at the quick resolution (dx 0.4 mm), measured.
 const QUICK_CRMO_RZ: (f64, f64) = (27.033e-3, 9.427e-3);
 
+/// Lf and face diameter (m) of the 42CrMo4 rz bar at its documented resolution (dx 0.1 mm),
+/// measured (docs/validation.md): the 3D rung compares its bar with them (issue 6).
+const FULL_CRMO_RZ: (f64, f64) = (26.698e-3, 10.825e-3);
+
+/// Lf and face diameter (m) of the 42CrMo4 3D quarter bar at the quick resolution (dx 0.64 mm),
+/// measured.
+const QUICK_CRMO_3D: (f64, f64) = (26.806e-3, 10.612e-3);
+
 /// The period this implementation gives at the quick resolution (H/dx = 6), measured.
 const QUICK_PLATE_PERIOD: f64 = 0.2858;
 
@@ -1023,6 +1031,9 @@ struct BarChecks {
     dm_tol: f64,
     known: (bool, bool),
     guard: Option<(f64, f64)>,
+    /// another strike result of the same bar (Lf, Dm; m) to be within (`lf_tol`, `dm_tol`) of,
+    /// with its name (full form only)
+    against: Option<(&'static str, (f64, f64))>,
 }
 
 /// The code-to-code 42CrMo4 bar (validation.md row 11) from an embedded scenario.
@@ -1094,6 +1105,24 @@ fn taylor_42crmo4_rung(
             ),
         ],
     };
+    if let (None, Some((name, (lf_o, dm_o)))) = (checks.guard, checks.against) {
+        rows.push(RungResult::relative(
+            id,
+            &format!("final length Lf against {name}"),
+            lf,
+            lf_o,
+            checks.lf_tol,
+            "m",
+        ));
+        rows.push(RungResult::relative(
+            id,
+            &format!("impact-face diameter against {name}"),
+            dm,
+            dm_o,
+            checks.dm_tol,
+            "m",
+        ));
+    }
     rows.extend([
         RungResult::new(
             id,
@@ -1132,12 +1161,16 @@ fn taylor_42crmo4_3d(quick: bool, out: Option<&Path>) -> Result<Vec<RungResult>,
         "taylor-42crmo4-3d",
         include_str!("../../examples/taylor-42crmo4-3d.toml"),
         "examples/taylor-42crmo4-3d.toml",
-        if quick { 1.6 } else { 1.0 },
+        // documented resolution dx = 0.3 mm (9720 particles, about 5 min here); quick 0.64 mm
+        if quick { 0.64 / 0.3 } else { 1.0 },
         BarChecks {
             lf_tol: 0.02,
             dm_tol: 0.02,
-            known: (false, true),
-            guard: None,
+            known: (false, false),
+            // 5 particles across the radius: the face is 4.8 % small (docs/validation.md); the
+            // quick form guards the measured figures and reports the gap to FE
+            guard: quick.then_some(QUICK_CRMO_3D),
+            against: Some(("strike rz (dx 0.1 mm)", FULL_CRMO_RZ)),
         },
         out,
     )
@@ -1157,6 +1190,7 @@ fn taylor_42crmo4(quick: bool, out: Option<&Path>) -> Result<Vec<RungResult>, St
             // 8 particles across the radius are too few for 1 % (27.03 mm, +1.9 %; face 9.43
             // mm, -15 %): the quick form guards these figures, measured, and reports the gap
             guard: quick.then_some(QUICK_CRMO_RZ),
+            against: None,
         },
         out,
     )
