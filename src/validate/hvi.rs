@@ -43,14 +43,15 @@ const S3_QUICK: Expected = [
     ("hole_diameter", 23.49e-3, 0.03),
 ];
 
-/// 3D quarter model, dx 0.5 mm (the example's resolution). Tolerances: the change from dx
-/// 0.7 mm to 0.5 mm (docs/validation.md: length +4.7 %, width +1.7 %, ratio +2.9 %, hole
-/// +0.2 %), rounded up, and no less than 2 %.
+/// 3D quarter model, dx 0.35 mm (the example's 0.5 mm scaled by 0.7; 73 440 particles).
+/// Tolerances: the change from dx 0.5 mm to 0.35 mm (docs/validation.md: length +2.3 %, width
+/// +9.3 %, ratio -6.3 %, hole +1.9 %), rounded up, and no less than 2 %. The width is not
+/// converged at 0.35 mm.
 const S3_FULL: Expected = [
-    ("cloud_length", 60.06e-3, 0.06),
-    ("cloud_width", 27.40e-3, 0.05),
-    ("cloud_ratio", 2.192, 0.05),
-    ("hole_diameter", 24.83e-3, 0.02),
+    ("cloud_length", 61.47e-3, 0.03),
+    ("cloud_width", 29.95e-3, 0.10),
+    ("cloud_ratio", 2.053, 0.07),
+    ("hole_diameter", 25.29e-3, 0.02),
 ];
 
 /// Run one impact scenario (spacings scaled by `factor`) and judge its figures.
@@ -131,10 +132,11 @@ pub(super) fn plane_strain(quick: bool, out: Option<&Path>) -> Result<Vec<RungRe
 }
 
 pub(super) fn sphere_3d(quick: bool, out: Option<&Path>) -> Result<Vec<RungResult>, String> {
+    // documented resolution dx 0.35 mm (about 10 min here); quick 1 mm
     let (factor, want) = if quick {
         (2.0, &S3_QUICK)
     } else {
-        (1.0, &S3_FULL)
+        (0.7, &S3_FULL)
     };
     let (mut rows, ratio) = impact_rung(
         "hvi-al-sphere-3d",
