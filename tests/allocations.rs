@@ -36,17 +36,21 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static A: Counting = Counting;
 
-/// The counters are global: the tests of this file take turns.
+/// The counters are global: the tests of this file take turns, each on a pool of one thread.
 static TURN: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn alone<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    let _turn = TURN.lock().unwrap_or_else(|e| e.into_inner());
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(f)
+}
 
 /// Allocations per step, averaged over 6 steps after 3 warm-up steps, on one thread.
 fn allocs_per_step(n: usize, skin: f64) -> f64 {
-    let _turn = TURN.lock().unwrap_or_else(|e| e.into_inner());
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    pool.install(|| {
+    alone(|| {
         let init = block::<2>(n);
         let al = library::find("aluminium").unwrap();
         let mut sim: Solver<2, Cartesian, CubicSpline> = Solver::new(
@@ -95,12 +99,7 @@ fn no_allocation_per_particle_in_the_step() {
 fn memory_bytes_match_the_allocator() {
     use strike::boundary::{Plane, Slip, WallKind};
     use strike::geometry::V;
-    let _turn = TURN.lock().unwrap_or_else(|e| e.into_inner());
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    pool.install(|| {
+    alone(|| {
         let init = block::<2>(16384);
         let al = library::find("aluminium").unwrap();
         // the block fills y in [0, 128 mm]: a free-slip mirror wall at its bottom

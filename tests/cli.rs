@@ -155,9 +155,10 @@ fn symmetry_planes_with_clip_cut_bodies_to_a_quarter() {
         .output()
         .unwrap();
     assert!(o.status.success());
-    // a quarter of the 3D bar: 52 lattice columns inside the quarter disc x 81 layers
+    // a quarter of the 3D bar at dx 0.3 mm: 90 lattice columns inside the quarter disc x 108
+    // layers (a full disc would hold 4 x 90)
     assert!(
-        String::from_utf8_lossy(&o.stdout).contains("4212 particles"),
+        String::from_utf8_lossy(&o.stdout).contains("9720 particles"),
         "{}",
         String::from_utf8_lossy(&o.stdout)
     );
