@@ -125,8 +125,9 @@ where
 }
 
 /// The benchmark set: 2D blocks of 10^4, 10^5, 10^6 with the cell list, all-pair at 10^3 and
-/// 10^4 (`quick`: only the two smaller sizes).
-pub fn run(quick: bool, mut report: impl FnMut(&BenchResult)) -> Vec<BenchResult> {
+/// 10^4 (`quick`: only the two smaller sizes), each timed for about `seconds` (at least 3
+/// steps, at most 1000).
+pub fn run(quick: bool, seconds: f64, mut report: impl FnMut(&BenchResult)) -> Vec<BenchResult> {
     let mut out = Vec::new();
     let mut go = |r: BenchResult| {
         report(&r);
@@ -139,22 +140,27 @@ pub fn run(quick: bool, mut report: impl FnMut(&BenchResult)) -> Vec<BenchResult
     };
     // the cell list with the Verlet skin of the runs' default and without one, back to back
     for &n in sizes {
-        go(measure::<2>(n, SearchKind::CellList, DEFAULT_SKIN, 2.0));
-        go(measure::<2>(n, SearchKind::CellList, 0.0, 2.0));
+        go(measure::<2>(n, SearchKind::CellList, DEFAULT_SKIN, seconds));
+        go(measure::<2>(n, SearchKind::CellList, 0.0, seconds));
     }
     let ap: &[usize] = if quick { &[1_000] } else { &[1_000, 10_000] };
     for &n in ap {
-        go(measure::<2>(n, SearchKind::AllPair, 0.0, 2.0));
+        go(measure::<2>(n, SearchKind::AllPair, 0.0, seconds));
     }
-    go(measure::<2>(1_000, SearchKind::CellList, DEFAULT_SKIN, 1.0));
+    go(measure::<2>(
+        1_000,
+        SearchKind::CellList,
+        DEFAULT_SKIN,
+        0.5 * seconds,
+    ));
     if !quick {
         go(measure::<3>(
             1_000_000,
             SearchKind::CellList,
             DEFAULT_SKIN,
-            2.0,
+            seconds,
         ));
-        go(measure::<3>(1_000_000, SearchKind::CellList, 0.0, 2.0));
+        go(measure::<3>(1_000_000, SearchKind::CellList, 0.0, seconds));
     }
     out
 }

@@ -67,6 +67,9 @@ enum Cmd {
         /// PNG of the cost per particle-step against the particle count (2D, cell list)
         #[arg(long)]
         plot: Option<PathBuf>,
+        /// seconds timed per case (longer windows average out a noisy machine)
+        #[arg(long, default_value_t = 2.0)]
+        seconds: f64,
     },
 }
 
@@ -246,8 +249,13 @@ fn main() -> ExitCode {
             quick,
             threads: t,
             plot,
+            seconds,
         } => {
             threads(t);
+            if !(seconds > 0.0 && seconds.is_finite()) {
+                eprintln!("error: --seconds must be a positive number, not {seconds}");
+                return ExitCode::from(2);
+            }
             println!(
                 "{:<36} {:>9} {:<10} {:>5} {:>6} {:>8} {:>9} {:>14} {:>8} {:>6} {:>7}",
                 "case",
@@ -262,7 +270,7 @@ fn main() -> ExitCode {
                 "B/part",
                 "B total"
             );
-            let rows = bench::run(quick, |r| {
+            let rows = bench::run(quick, seconds, |r| {
                 println!(
                     "{:<36} {:>9} {:<10} {:>5} {:>6} {:>8} {:>9.3} {:>14.4e} {:>8.1} {:>6} {:>7.0}",
                     r.case,

@@ -163,3 +163,27 @@ fn symmetry_planes_with_clip_cut_bodies_to_a_quarter() {
         String::from_utf8_lossy(&o.stdout)
     );
 }
+
+/// `strike bench --seconds` sets the timed window per case; a window that is not a positive
+/// number is refused before any work.
+#[test]
+fn bench_takes_a_timed_window() {
+    let o = strike()
+        .args(["bench", "--quick", "--seconds", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--seconds"));
+    let o = strike()
+        .args(["bench", "--quick", "--seconds", "0.05", "--threads", "1"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    // the 10^4 and 10^5 blocks with and without the skin, all-pair, the 1024 cell-list block
+    assert_eq!(
+        out.lines().filter(|l| l.contains("2d block")).count(),
+        6,
+        "{out}"
+    );
+}
