@@ -45,8 +45,8 @@ const S3_QUICK: Expected = [
 
 /// 3D quarter model, dx 0.35 mm (the example's 0.5 mm scaled by 0.7; 73 440 particles).
 /// Tolerances: the change from dx 0.5 mm to 0.35 mm (docs/validation.md: length +2.3 %, width
-/// +9.3 %, ratio -6.3 %, hole +1.9 %), rounded up, and no less than 2 %. The width is not
-/// converged at 0.35 mm.
+/// +9.3 %, ratio -6.3 %, hole +1.9 %), rounded up, and no less than 2 %. A run at 0.3 mm moved
+/// them by +0.9, +0.6, +0.2 and -1.1 % (docs/validation.md).
 const S3_FULL: Expected = [
     ("cloud_length", 61.47e-3, 0.03),
     ("cloud_width", 29.95e-3, 0.10),
