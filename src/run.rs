@@ -687,6 +687,7 @@ pub fn run_with(sc: &Scenario, opts: &RunOptions, ctl: &RunControl) -> Result<Ru
             .iter()
             .map(|(n, v)| (n.clone(), json!(v)))
             .collect();
+        let memory = sim.memory_bytes();
         let s = json!({
             "scenario": name,
             "geometry": sim.geometry(),
@@ -697,8 +698,8 @@ pub fn run_with(sc: &Scenario, opts: &RunOptions, ctl: &RunControl) -> Result<Ru
             "wall_time_s": result.wall_seconds,
             "particle_steps_per_second": result.particles as f64 * result.steps as f64 / result.wall_seconds.max(1e-9),
             "threads": rayon::current_num_threads(),
-            "memory_bytes": sim.memory_bytes(),
-            "memory_bytes_per_particle": sim.memory_bytes() as f64 / result.particles.max(1) as f64,
+            "memory_bytes": memory,
+            "memory_bytes_per_particle": memory as f64 / result.particles.max(1) as f64,
             "energy": {
                 "initial": result.initial.total(),
                 "final": result.last.total(),

@@ -64,37 +64,29 @@ impl<const D: usize> Plane<D> {
     }
     /// Mirror a tensor: R T R with R = I - 2 n n (the normal in the first D axes).
     pub fn mirror_tensor(&self, t: &Sym3) -> Sym3 {
-        let mut n3 = [0.0; 3];
-        n3[..D].copy_from_slice(&self.normal.0);
-        let rm = |a: usize, b: usize| (if a == b { 1.0 } else { 0.0 }) - 2.0 * n3[a] * n3[b];
-        let mut o = [[0.0; 3]; 3];
-        for (a, row) in o.iter_mut().enumerate() {
-            for (b, x) in row.iter_mut().enumerate() {
-                let mut s = 0.0;
-                for c in 0..3 {
-                    for d in 0..3 {
-                        s += rm(a, c) * t.get(c, d) * rm(d, b);
-                    }
-                }
-                *x = s;
-            }
-        }
+        let full: [[f64; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| t.get(a, b)));
+        let o = self.reflect(&full, 3);
         Sym3([o[0][0], o[1][1], o[2][2], o[0][1], o[0][2], o[1][2]])
     }
     /// Mirror a general (not necessarily symmetric) matrix of the first D axes: R A R.
     pub fn mirror_matrix(&self, t: &T3) -> T3 {
-        let n = self.normal;
-        let rm = |a: usize, b: usize| (if a == b { 1.0 } else { 0.0 }) - 2.0 * n[a] * n[b];
+        T3(self.reflect(&t.0, D))
+    }
+    /// R T R on the leading `dims` x `dims` block of `t` (the other entries kept).
+    fn reflect(&self, t: &[[f64; 3]; 3], dims: usize) -> [[f64; 3]; 3] {
+        let mut n3 = [0.0; 3];
+        n3[..D].copy_from_slice(&self.normal.0);
+        let rm = |a: usize, b: usize| (if a == b { 1.0 } else { 0.0 }) - 2.0 * n3[a] * n3[b];
         let mut o = *t;
-        for a in 0..D {
-            for b in 0..D {
+        for a in 0..dims {
+            for b in 0..dims {
                 let mut s = 0.0;
-                for c in 0..D {
-                    for d in 0..D {
-                        s += rm(a, c) * t.0[c][d] * rm(d, b);
+                for c in 0..dims {
+                    for d in 0..dims {
+                        s += rm(a, c) * t[c][d] * rm(d, b);
                     }
                 }
-                o.0[a][b] = s;
+                o[a][b] = s;
             }
         }
         o
@@ -156,9 +148,12 @@ pub fn refresh_images<const D: usize>(
     live: &mut Vec<bool>,
 ) -> usize {
     let n = ps.n;
+    live.clear();
+    if ps.n_ghosts() == 0 {
+        return 0;
+    }
     let hmax = ps.h[..n].iter().cloned().fold(0.0, f64::max);
     let reach = support * hmax;
-    live.clear();
     live.resize(ps.n_ghosts(), false);
     let mut used = 0;
     for g in 0..ps.n_ghosts() {
