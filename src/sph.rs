@@ -194,9 +194,11 @@ pub struct Rates<const D: usize> {
 /// physics.md section 3: d rho_i/dt = sum_j m_j v_ij . grad W_ij;
 /// edot, Omega from sum_j (m_j/rho_j) v_ji (x) grad W_ij;
 /// dS/dt = 2G (edot - tr(edot)/3 I) + S Omega^T + Omega S.
-/// In axisymmetry (section 8) the sums use the planar density eta = 2 pi r rho
-/// (d rho_i/dt = (rho_i/eta_i) sum_j m_j v_ij . grad W_ij - rho_i v_r/r, volumes m_j/eta_j)
-/// and edot_thetatheta = v_r/r.
+/// In axisymmetry (section 8) the sums use the planar areas A_j = m_j/eta_j of the ring masses
+/// (eta = 2 pi r rho), edot_thetatheta = v_r/r and d rho_i/dt = -rho_i tr L (hoop rate
+/// included): the mirrored ghosts of the axis continue the velocity linearly, so L is exact
+/// for linear fields next to the axis too (a continuity sum over the ring masses, whose
+/// mirrored values 2 pi |r| are not a linear continuation, over-compressed the first column).
 pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
     ps: &Particles<D>,
     nl: &NeighbourList,
@@ -215,8 +217,8 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
             let vi = ps.v[i];
             let hi = ps.h[i];
             let rhoi = ps.rho[i];
-            let wi_inv = 1.0 / G::volume_weight(&xi);
-            let mut inv_r_sum = 0.0;
+            // axisymmetry: sum_j A_j |r_j| dW/dr (the discrete d r/d r of the ring volumes)
+            let mut kappa_sum = 0.0;
             let mut count = 0u32;
             let mut drho = 0.0;
             let mut l = T3::ZERO;
@@ -238,11 +240,13 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
                 let g = xij * (K::dw::<D>(r, hbar) / r);
                 let vij = vi - ps.v[j];
                 let mj = ps.m[j] / G::volume_weight(&ps.x[j]);
-                drho += ps.m[j] * vij.dot(g);
                 let vol = mj / ps.rho[j];
                 if G::AXISYMMETRIC {
-                    // radial part of grad ln(eta) - grad ln(rho), the discrete 1/r
-                    inv_r_sum += (ps.m[j] * wi_inv - mj) * g[0];
+                    // planar areas A_j = m_j/eta_j: -tr L of the same sums as L
+                    drho += vol * vij.dot(g);
+                    kappa_sum += vol * ps.x[j][0].abs() * g[0];
+                } else {
+                    drho += ps.m[j] * vij.dot(g);
                 }
                 // L^ab = sum vol_j v_ji^a d_b W
                 for a in 0..D {
@@ -276,7 +280,12 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
                 }
             }
             let hoop = G::hoop_rate(&xi, &vi, hi);
-            let drho = drho * wi_inv - rhoi * hoop;
+            let drho = if G::AXISYMMETRIC {
+                // d rho/dt = -rho tr L, hoop rate included
+                rhoi * drho - rhoi * hoop
+            } else {
+                drho
+            };
             l.0[2][2] += hoop;
             let edot = l.sym();
             let omega = l.skew();
@@ -294,7 +303,10 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
                 divv: l.trace(),
                 visc_f: switch.factor(&l, ps.c[i], hi),
                 inv_r: if G::AXISYMMETRIC {
-                    inv_r_sum / rhoi
+                    // the inverse radius for which a uniform stress is in equilibrium with the
+                    // pair sums of `forces`: (1/r) sum_j A_j |r_j| dW/dr (1.011/r on a regular
+                    // lattice away from the axis), kept within [0, 2/r]
+                    (kappa_sum / xi[0].abs().max(0.3 * hi)).clamp(0.0, 2.0 * G::inv_radius(&xi, hi))
                 } else {
                     0.0
                 },
@@ -368,12 +380,14 @@ pub struct Forces<const D: usize> {
 }
 
 /// Force pass: momentum and energy (physics.md section 3) with artificial viscosity, heat and
-/// stress (section 6). `rates` supplies div v and, in axisymmetry, the discrete 1/r.
-/// With the planar density eta (see `rates`) the stress terms are sigma/(eta rho) and the
-/// viscosity uses the mean eta; in axisymmetry the hoop force -sigma_thetatheta/rho (1/r)~ e_r
-/// and its counterpart, the hoop work sigma_thetatheta v_r (1/r)~/rho, are added. This follows from writing the momentum
-/// equation as eta dv/dt = div(2 pi r sigma) - 2 pi sigma_thetatheta e_r
-/// (after Petschek & Libersky 1993; Garcia-Senz et al. 2009).
+/// stress (section 6). `rates` supplies div v and, in axisymmetry, the discrete 1/r (kappa).
+/// Axisymmetry (ring masses m = 2 pi r rho A, eta = 2 pi r rho, after Petschek & Libersky 1993
+/// and Garcia-Senz et al. 2009): the stress pair terms are m_j (sigma_i/(rho_i eta_j) +
+/// sigma_j/(rho_j eta_i)) grad W, the exact adjoint of the velocity gradient of `rates` (sum_i
+/// (m_i/rho_i) sigma_i : L_i is minus their power), plus the hoop force -sigma_tt kappa/rho e_r
+/// and its work sigma_tt v_r kappa/rho. kappa -> 1/r away from the axis; next to it, it is what
+/// keeps a uniform stress in equilibrium with the pair sums. The viscosity uses the mean eta.
+/// Energy and axial momentum are conserved exactly.
 pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
     ps: &Particles<D>,
     nl: &NeighbourList,
@@ -455,6 +469,17 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
                     p_r2: pj_r2,
                     s_r2: sj,
                 } = pre[j];
+                // axisymmetry: sigma_i/(rho_i eta_j) + sigma_j/(rho_j eta_i), the exact adjoint of
+                // the velocity gradient of `rates` (volumes m_j/eta_j), so that the stress power
+                // of the stress update is the work of these forces (energy) and no near-axis
+                // mode is fed by a mismatch between them (which the form sigma_i/(rho_i eta_i) +
+                // sigma_j/(rho_j eta_j) had: an elastic bar jetted along the axis)
+                let (pi_r2, si, pj_r2, sj) = if G::AXISYMMETRIC {
+                    let (fi, fj) = (etai / etaj, etaj / etai);
+                    (pi_r2 * fi, si.scale(fi), pj_r2 * fj, sj.scale(fj))
+                } else {
+                    (pi_r2, si, pj_r2, sj)
+                };
                 let rhobar = 0.5 * (etai + etaj);
                 let cbar = 0.5 * (ps.c[i] + ps.c[j]);
                 let mut pij = pi_ij(&visc, xij, vij, hbar, cbar, rhobar);
@@ -533,7 +558,12 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
                     acc[aa] = mj * s;
                 }
                 a += acc;
-                de += 0.5 * mj * (pbar + pij) * vij.dot(g) - mj * w;
+                if G::AXISYMMETRIC && corr.is_none() {
+                    // the pressure work of the same L, p_i/rho_i^2 d rho_i/dt of `rates`
+                    de += mj * pi_r2 * vij.dot(g) + 0.5 * mj * pij * vij.dot(g) - mj * w;
+                } else {
+                    de += 0.5 * mj * (pbar + pij) * vij.dot(g) - mj * w;
+                }
                 if diss.heat.is_some() {
                     let qbar = 0.5 * (qi + q_of(j));
                     heat += 2.0 * mj * qbar / (rhobar * (r2 + 0.01 * hbar * hbar))
@@ -542,8 +572,8 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
                 }
             }
             if G::AXISYMMETRIC {
-                // -sigma_tt/(rho r) e_r, with the discrete 1/r of the pair sums, so that a uniform
-                // stress is in equilibrium next to the axis too
+                // -sigma_tt kappa/rho e_r, kappa the discrete 1/r of the pair sums, so that a
+                // uniform stress is in equilibrium next to the axis too
                 let inv_r = rates[i].inv_r;
                 let sigma_tt = ps.s[i].0[2] - ps.p[i];
                 a[0] -= sigma_tt / rhoi * inv_r;

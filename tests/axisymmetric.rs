@@ -169,14 +169,13 @@ fn compressed_cylinder_interior_matches_hooke() {
     }
 }
 
-/// The same next to the axis: the three columns nearest it should keep S_tt and v_r = -a r
-/// within 5 %. They do not (docs/validation.md, known gaps: S_tt off by about 65 % in the first
-/// two columns, v_r by 37 % in the first), so the test is ignored until the axis is fixed; run it
-/// with `cargo test --release --test axisymmetric -- --ignored`.
+/// The same next to the axis: the three columns nearest it keep S_tt and v_r = -a r within 5 %
+/// (measured: S_tt 1.1 %, 0.2 %, 1.8 %, v_r 3.3 %, 2.4 %, 2.7 %; with the earlier continuity sum
+/// over the ring masses S_tt was 66 % off in the first column, v_r 37 %).
 #[test]
-#[ignore = "known gap: the continuity sum next to the axis (docs/validation.md)"]
 fn compressed_cylinder_next_to_axis_matches_hooke() {
     let (_, axis) = compressed_cylinder("axis");
+    eprintln!("columns next to the axis, worst relative errors (S_tt, v_r): {axis:?}");
     for (c, (es, ev)) in axis.iter().enumerate() {
         assert!(
             *es < 0.05 && *ev < 0.05,
@@ -271,4 +270,66 @@ fn free_bar_approaches_the_bar_speed() {
     );
     // and clearly below the plate speed
     assert!(c < 5495.0 * 0.95);
+}
+
+/// An elastic steel bar (42CrMo4 elastic constants, R 3.2 mm, L 32.4 mm, dx 0.2 mm) hitting a
+/// rigid frictionless wall at 50 m/s stays smooth next to the axis: at every 2 us to 20 us the
+/// axis particle of each row moves axially with its row (mean |v_z - row mean| over the rows
+/// below 0.1 v0; measured at most 3.0 m/s) and the energy is conserved to 1e-3. The earlier
+/// pair form sigma_i/(rho_i eta_i) + sigma_j/(rho_j eta_j), whose force was not the adjoint of
+/// the velocity gradient, jetted along the axis here (9.5 m/s at 6 us, 2500 m/s at 12 us,
+/// then a negative density at 10.9 us).
+#[test]
+fn elastic_bar_stays_smooth_next_to_the_axis() {
+    let (radius, length, dx, v0): (f64, f64, f64, f64) = (3.2e-3, 32.4e-3, 0.2e-3, 50.0);
+    let text = format!(
+        "geometry = \"axisymmetric\"\n[solver]\nend_time = 1.0\ncfl = 0.3\nh_over_dx = 1.3\n\
+         [solver.artificial_stress]\nenabled = true\n\
+         [[material]]\nname = \"steel-elastic\"\nbase = \"42crmo4\"\nstrength = {{ type = \"elastic\" }}\n\
+         [[body]]\nname = \"bar\"\nmaterial = \"steel-elastic\"\nspacing = {dx:e}\nvelocity = [0.0, -{v0:e}]\n\
+         shape = {{ type = \"rectangle\", min = [0.0, 0.0], max = [{radius:e}, {length:e}] }}\n\
+         [[wall]]\npoint = [0.0, 0.0]\nnormal = [0.0, 1.0]\n"
+    );
+    let sc = scenario::parse(&text, Path::new("elastic-bar.toml")).unwrap();
+    let mut sim = run::build(&sc).unwrap();
+    let f0 = sim.frame();
+    let e0 = sim.globals().balance();
+    // rows and the axis particle of each row, by initial position
+    let rows = (length / dx).round() as usize;
+    let row_of: Vec<usize> = f0
+        .positions
+        .iter()
+        .map(|p| ((p[1] / dx).floor() as usize).min(rows - 1))
+        .collect();
+    let mut axis = vec![usize::MAX; rows];
+    for (k, p) in f0.positions.iter().enumerate() {
+        if p[0] < dx {
+            axis[row_of[k]] = k;
+        }
+    }
+    assert!(axis.iter().all(|&k| k != usize::MAX));
+    let mut worst: f64 = 0.0;
+    for step in 1..=10 {
+        let f = run_to(&mut *sim, step as f64 * 2e-6);
+        let v = &f.vectors.iter().find(|(n, _)| n == "velocity").unwrap().1;
+        let (mut sum, mut count) = (vec![0.0; rows], vec![0.0; rows]);
+        for (k, &r) in row_of.iter().enumerate() {
+            sum[r] += v[k][1];
+            count[r] += 1.0;
+        }
+        let mean = (0..rows)
+            .map(|r| (v[axis[r]][1] - sum[r] / count[r]).abs())
+            .sum::<f64>()
+            / rows as f64;
+        worst = worst.max(mean);
+    }
+    let drift = (sim.globals().balance() - e0) / e0;
+    eprintln!(
+        "elastic bar: worst mean |v_z(axis) - row mean| {worst:.3} m/s, energy drift {drift:e}"
+    );
+    assert!(
+        worst < 0.1 * v0,
+        "axis column moves {worst} m/s against its rows"
+    );
+    assert!(drift.abs() < 1e-3, "energy drift {drift}");
 }
