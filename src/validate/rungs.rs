@@ -860,7 +860,7 @@ const QUICK_CRMO_RZ: (f64, f64) = (27.014e-3, 9.504e-3);
 
 /// Lf and face diameter (m) of the 42CrMo4 rz bar at its documented resolution (dx 0.1 mm),
 /// measured (docs/validation.md): the 3D rung compares its bar with them (issue 6).
-const FULL_CRMO_RZ: (f64, f64) = (26.676e-3, 11.332e-3);
+const FULL_CRMO_RZ: (f64, f64) = (26.677e-3, 10.954e-3);
 
 /// Lf and face diameter (m) of the 42CrMo4 3D quarter bar at the quick resolution (dx 0.64 mm),
 /// measured.
@@ -1031,8 +1031,8 @@ struct BarChecks {
     dm_tol: f64,
     known: (bool, bool),
     guard: Option<(f64, f64)>,
-    /// another strike result of the same bar (Lf, Dm; m), reported next to this one with its
-    /// name (full form only); each bar is checked against finite elements on its own
+    /// another strike result of the same bar (Lf, Dm; m) to be within (`lf_tol`, `dm_tol`) of,
+    /// with its name (full form only)
     against: Option<(&'static str, (f64, f64))>,
 }
 
@@ -1106,23 +1106,21 @@ fn taylor_42crmo4_rung(
         ],
     };
     if let (None, Some((name, (lf_o, dm_o)))) = (checks.guard, checks.against) {
-        rows.push(RungResult::new(
+        rows.push(RungResult::relative(
             id,
             &format!("final length Lf against {name}"),
             lf,
             lf_o,
-            0.0,
+            checks.lf_tol,
             "m",
-            Check::Report,
         ));
-        rows.push(RungResult::new(
+        rows.push(RungResult::relative(
             id,
             &format!("impact-face diameter against {name}"),
             dm,
             dm_o,
-            0.0,
+            checks.dm_tol,
             "m",
-            Check::Report,
         ));
     }
     rows.extend([
