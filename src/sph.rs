@@ -989,6 +989,67 @@ mod tests {
         }
     }
 
+    /// Axisymmetry: the pair sums with the axis's mirror ghosts, viscosity and heat conserve
+    /// axial momentum and total energy exactly, sum m a_z = 0 and sum m (v.a + de) = 0 over the
+    /// owned particles (the pair force is the adjoint of L, the hoop force and work share kappa).
+    #[test]
+    fn axisymmetric_sums_conserve_axial_momentum_and_energy() {
+        use crate::boundary::{make_ghosts, Plane, Slip, WallKind};
+        let (mut ps, mats) = cloud::<2>(&[
+            [0.3e-3, 0.0],
+            [1.1e-3, 0.2e-3],
+            [0.5e-3, 1.1e-3],
+            [1.6e-3, 1.2e-3],
+            [0.2e-3, 2.0e-3],
+        ]);
+        for i in 0..ps.n {
+            ps.m[i] = ps.rho[i] * 1e-6 * Axisymmetric::volume_weight(&ps.x[i]);
+        }
+        let axis = Plane {
+            point: V([0.0, 0.0]),
+            normal: V([1.0, 0.0]),
+            kind: WallKind::Ghost,
+            slip: Slip::Free,
+            repulsion: None,
+            is_wall: false,
+        };
+        make_ghosts(&mut ps, &[axis], 2.0);
+        assert!(ps.x.len() > ps.n);
+        let nl = crate::neighbours::all_pair(&ps.x, &ps.h, ps.n, 2.0);
+        let mut r = Vec::new();
+        rates::<2, Axisymmetric, CubicSpline>(
+            &ps,
+            &nl,
+            &mats,
+            0.0,
+            Correction::Off,
+            ViscositySwitch::None,
+            &mut r,
+        );
+        let mut f = Vec::new();
+        forces::<2, Axisymmetric, CubicSpline>(
+            &ps,
+            &nl,
+            &r,
+            &diss(),
+            None,
+            &mut Vec::new(),
+            &mut f,
+        );
+        let (mut pz, mut pe, mut scale) = (0.0, 0.0, 0.0);
+        for i in 0..ps.n {
+            pz += ps.m[i] * f[i].a[1];
+            pe += ps.m[i] * (ps.v[i].dot(f[i].a) + f[i].de);
+            scale += ps.m[i] * (ps.v[i].norm() * f[i].a.norm() + f[i].de.abs());
+        }
+        assert!(scale > 0.0 && f[0].a.norm() > 0.0);
+        assert!(
+            pz.abs() < 1e-12 * scale,
+            "axial momentum rate {pz} of {scale}"
+        );
+        assert!(pe.abs() < 1e-12 * scale, "energy rate {pe} of {scale}");
+    }
+
     #[test]
     fn block_inverse() {
         let m = T3([[2.0, 1.0, 0.0], [1.0, 3.0, 1.0], [0.0, 1.0, 4.0]]);
