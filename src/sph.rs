@@ -920,11 +920,32 @@ mod tests {
         assert!((f[0].de - 0.5 * k * 2.0 * g).abs() < 1e-9 * k * g);
     }
 
+    /// Mirror ghosts of the axis r = 0 for `ps`, then the rate and force passes (axisymmetric,
+    /// all-pair lists, viscosity and heat).
+    fn axis_passes(ps: &mut Particles<2>, mats: &[Material]) -> Vec<Forces<2>> {
+        use crate::boundary::{make_ghosts, Plane, Slip, WallKind};
+        let axis = Plane {
+            point: V([0.0, 0.0]),
+            normal: V([1.0, 0.0]),
+            kind: WallKind::Ghost,
+            slip: Slip::Free,
+            repulsion: None,
+            is_wall: false,
+        };
+        make_ghosts(ps, &[axis], 2.0);
+        let nl = crate::neighbours::all_pair(&ps.x, &ps.h, ps.n, 2.0);
+        let mut r = Vec::new();
+        let (c, sw) = (Correction::Off, ViscositySwitch::None);
+        rates::<2, Axisymmetric, CubicSpline>(ps, &nl, mats, 0.0, c, sw, &mut r);
+        let mut f = Vec::new();
+        forces::<2, Axisymmetric, CubicSpline>(ps, &nl, &r, &diss(), None, &mut Vec::new(), &mut f);
+        f
+    }
+
     /// Axisymmetry: a uniform stress state is in equilibrium next to the axis too (the hoop
     /// force uses the discrete 1/r of the pair sums), and the hoop terms keep energy.
     #[test]
     fn axisymmetric_uniform_stress_is_in_equilibrium() {
-        use crate::boundary::{make_ghosts, Plane, Slip, WallKind};
         let dx = 1e-3;
         let mut pos = Vec::new();
         for i in 0..8 {
@@ -940,36 +961,7 @@ mod tests {
             ps.rho[i] = 2785.0;
             ps.m[i] = 2785.0 * dx * dx * Axisymmetric::volume_weight(&ps.x[i]);
         }
-        let axis = Plane {
-            point: V([0.0, 0.0]),
-            normal: V([1.0, 0.0]),
-            kind: WallKind::Ghost,
-            slip: Slip::Free,
-            repulsion: None,
-            is_wall: false,
-        };
-        make_ghosts(&mut ps, &[axis], 2.0);
-        let nl = crate::neighbours::all_pair(&ps.x, &ps.h, ps.n, 2.0);
-        let mut r = Vec::new();
-        rates::<2, Axisymmetric, CubicSpline>(
-            &ps,
-            &nl,
-            &mats,
-            0.0,
-            Correction::Off,
-            ViscositySwitch::None,
-            &mut r,
-        );
-        let mut f = Vec::new();
-        forces::<2, Axisymmetric, CubicSpline>(
-            &ps,
-            &nl,
-            &r,
-            &diss(),
-            None,
-            &mut Vec::new(),
-            &mut f,
-        );
+        let f = axis_passes(&mut ps, &mats);
         // interior particles (two spacings from the free ends and the outer radius)
         let scale = 1e8 / (2785.0 * dx);
         for i in 0..ps.n {
@@ -994,7 +986,6 @@ mod tests {
     /// owned particles (the pair force is the adjoint of L, the hoop force and work share kappa).
     #[test]
     fn axisymmetric_sums_conserve_axial_momentum_and_energy() {
-        use crate::boundary::{make_ghosts, Plane, Slip, WallKind};
         let (mut ps, mats) = cloud::<2>(&[
             [0.3e-3, 0.0],
             [1.1e-3, 0.2e-3],
@@ -1005,37 +996,8 @@ mod tests {
         for i in 0..ps.n {
             ps.m[i] = ps.rho[i] * 1e-6 * Axisymmetric::volume_weight(&ps.x[i]);
         }
-        let axis = Plane {
-            point: V([0.0, 0.0]),
-            normal: V([1.0, 0.0]),
-            kind: WallKind::Ghost,
-            slip: Slip::Free,
-            repulsion: None,
-            is_wall: false,
-        };
-        make_ghosts(&mut ps, &[axis], 2.0);
+        let f = axis_passes(&mut ps, &mats);
         assert!(ps.x.len() > ps.n);
-        let nl = crate::neighbours::all_pair(&ps.x, &ps.h, ps.n, 2.0);
-        let mut r = Vec::new();
-        rates::<2, Axisymmetric, CubicSpline>(
-            &ps,
-            &nl,
-            &mats,
-            0.0,
-            Correction::Off,
-            ViscositySwitch::None,
-            &mut r,
-        );
-        let mut f = Vec::new();
-        forces::<2, Axisymmetric, CubicSpline>(
-            &ps,
-            &nl,
-            &r,
-            &diss(),
-            None,
-            &mut Vec::new(),
-            &mut f,
-        );
         let (mut pz, mut pe, mut scale) = (0.0, 0.0, 0.0);
         for i in 0..ps.n {
             pz += ps.m[i] * f[i].a[1];
