@@ -335,6 +335,12 @@ pub trait Geometry<const D: usize>: Copy + Send + Sync + Default + 'static {
     fn hoop_rate(_x: &V<D>, _v: &V<D>, _h: f64) -> f64 {
         0.0
     }
+    /// The radius r, not below 0.3 h (the regularisation of `hoop_rate`); infinite in Cartesian
+    /// geometries.
+    #[inline(always)]
+    fn regularised_radius(_x: &V<D>, _h: f64) -> f64 {
+        f64::INFINITY
+    }
     /// Inverse radius used by the hoop force, regularised as `hoop_rate`.
     #[inline(always)]
     fn inv_radius(_x: &V<D>, _h: f64) -> f64 {
@@ -372,8 +378,12 @@ impl Geometry<2> for Axisymmetric {
         v[0] * Self::inv_radius(x, h)
     }
     #[inline(always)]
+    fn regularised_radius(x: &V<2>, h: f64) -> f64 {
+        x[0].abs().max(0.3 * h)
+    }
+    #[inline(always)]
     fn inv_radius(x: &V<2>, h: f64) -> f64 {
-        1.0 / x[0].abs().max(0.3 * h)
+        1.0 / Self::regularised_radius(x, h)
     }
 }
 

@@ -306,7 +306,8 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
                     // the inverse radius for which a uniform stress is in equilibrium with the
                     // pair sums of `forces`: (1/r) sum_j A_j |r_j| dW/dr (1.011/r on a regular
                     // lattice away from the axis), kept within [0, 2/r]
-                    (kappa_sum / xi[0].abs().max(0.3 * hi)).clamp(0.0, 2.0 * G::inv_radius(&xi, hi))
+                    (kappa_sum / G::regularised_radius(&xi, hi))
+                        .clamp(0.0, 2.0 * G::inv_radius(&xi, hi))
                 } else {
                     0.0
                 },
@@ -943,7 +944,7 @@ mod tests {
     }
 
     /// Axisymmetry: a uniform stress state is in equilibrium next to the axis too (the hoop
-    /// force uses the discrete 1/r of the pair sums), and the hoop terms keep energy.
+    /// force uses the discrete 1/r of the pair sums).
     #[test]
     fn axisymmetric_uniform_stress_is_in_equilibrium() {
         let dx = 1e-3;

@@ -275,7 +275,7 @@ fn free_bar_approaches_the_bar_speed() {
 /// An elastic steel bar (42CrMo4 elastic constants, R 3.2 mm, L 32.4 mm, dx 0.2 mm) hitting a
 /// rigid frictionless wall at 50 m/s stays smooth next to the axis: at every 2 us to 20 us the
 /// axis particle of each row moves axially with its row (mean |v_z - row mean| over the rows
-/// below 0.1 v0; measured at most 3.0 m/s) and the energy is conserved to 1e-3. The earlier
+/// below 0.1 v0; measured at most 3.1 m/s) and the energy is conserved to 1e-3. The earlier
 /// pair form sigma_i/(rho_i eta_i) + sigma_j/(rho_j eta_j), whose force was not the adjoint of
 /// the velocity gradient, jetted along the axis here (9.5 m/s at 6 us, 2500 m/s at 12 us,
 /// then a negative density at 10.9 us).
