@@ -7,10 +7,7 @@
 //! step, dt, wall work, then every owned particle array); section 2 is the run driver's state
 //! (empty when the solver alone is saved). docs/robustness.md lists every field.
 
-use crate::geometry::{Geometry, Sym3, V};
-use crate::kernel::Kernel;
-use crate::neighbours::NeighbourList;
-use crate::solver::{Globals, Solver};
+use crate::particles::{Clock, Globals, Particles};
 use std::io;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -20,150 +17,8 @@ pub const MAGIC: &[u8; 8] = b"STRIKECK";
 pub const VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 8 + 8;
 
-/// 64-bit FNV-1a hash.
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
-/// Little-endian encoder.
-#[derive(Default)]
-pub(crate) struct Enc(pub Vec<u8>);
-
-impl Enc {
-    pub fn u8(&mut self, x: u8) {
-        self.0.push(x);
-    }
-    pub fn u16(&mut self, x: u16) {
-        self.0.extend_from_slice(&x.to_le_bytes());
-    }
-    pub fn u32(&mut self, x: u32) {
-        self.0.extend_from_slice(&x.to_le_bytes());
-    }
-    pub fn u64(&mut self, x: u64) {
-        self.0.extend_from_slice(&x.to_le_bytes());
-    }
-    pub fn f64(&mut self, x: f64) {
-        self.0.extend_from_slice(&x.to_le_bytes());
-    }
-    pub fn str(&mut self, s: &str) {
-        self.u32(s.len() as u32);
-        self.0.extend_from_slice(s.as_bytes());
-    }
-    pub fn bytes(&mut self, b: &[u8]) {
-        self.u64(b.len() as u64);
-        self.0.extend_from_slice(b);
-    }
-    fn f64s(&mut self, v: &[f64]) {
-        v.iter().for_each(|&x| self.f64(x));
-    }
-    fn vs<const D: usize>(&mut self, v: &[V<D>]) {
-        v.iter().for_each(|x| self.f64s(&x.0));
-    }
-    fn syms(&mut self, v: &[Sym3]) {
-        v.iter().for_each(|x| self.f64s(&x.0));
-    }
-}
-
-/// Little-endian decoder over a byte slice; every read is bounds-checked.
-pub(crate) struct Dec<'a> {
-    b: &'a [u8],
-    pos: usize,
-}
-
-impl<'a> Dec<'a> {
-    pub fn new(b: &'a [u8]) -> Self {
-        Dec { b, pos: 0 }
-    }
-    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
-        if self.b.len() - self.pos < n {
-            return Err(format!(
-                "truncated: needs {n} more bytes at offset {}",
-                self.pos
-            ));
-        }
-        let s = &self.b[self.pos..self.pos + n];
-        self.pos += n;
-        Ok(s)
-    }
-    fn arr<const N: usize>(&mut self) -> Result<[u8; N], String> {
-        let mut a = [0u8; N];
-        a.copy_from_slice(self.take(N)?);
-        Ok(a)
-    }
-    pub fn u8(&mut self) -> Result<u8, String> {
-        Ok(self.take(1)?[0])
-    }
-    pub fn u16(&mut self) -> Result<u16, String> {
-        Ok(u16::from_le_bytes(self.arr()?))
-    }
-    pub fn u32(&mut self) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(self.arr()?))
-    }
-    pub fn u64(&mut self) -> Result<u64, String> {
-        Ok(u64::from_le_bytes(self.arr()?))
-    }
-    pub fn f64(&mut self) -> Result<f64, String> {
-        Ok(f64::from_le_bytes(self.arr()?))
-    }
-    pub fn str(&mut self) -> Result<String, String> {
-        let n = self.u32()? as usize;
-        String::from_utf8(self.take(n)?.to_vec()).map_err(|_| "a name is not UTF-8".to_string())
-    }
-    pub fn bytes(&mut self) -> Result<&'a [u8], String> {
-        let n = self.u64()?;
-        let n = usize::try_from(n).map_err(|_| format!("section length {n} too large"))?;
-        self.take(n)
-    }
-    /// A count of items of `size` bytes, refused when the rest cannot hold them.
-    pub fn count(&mut self, size: usize) -> Result<usize, String> {
-        let n = self.u64()?;
-        let left = (self.b.len() - self.pos) as u64;
-        if n.saturating_mul(size as u64) > left {
-            return Err(format!("count {n} exceeds the remaining {left} bytes"));
-        }
-        Ok(n as usize)
-    }
-    pub fn done(&self) -> Result<(), String> {
-        if self.pos == self.b.len() {
-            Ok(())
-        } else {
-            Err(format!(
-                "{} unread bytes at the end",
-                self.b.len() - self.pos
-            ))
-        }
-    }
-    fn f64s(&mut self, n: usize) -> Result<Vec<f64>, String> {
-        (0..n).map(|_| self.f64()).collect()
-    }
-    fn vs<const D: usize>(&mut self, n: usize) -> Result<Vec<V<D>>, String> {
-        (0..n)
-            .map(|_| {
-                let mut v = [0.0; D];
-                for x in &mut v {
-                    *x = self.f64()?;
-                }
-                Ok(V(v))
-            })
-            .collect()
-    }
-    fn syms(&mut self, n: usize) -> Result<Vec<Sym3>, String> {
-        (0..n)
-            .map(|_| {
-                let mut v = [0.0; 6];
-                for x in &mut v {
-                    *x = self.f64()?;
-                }
-                Ok(Sym3(v))
-            })
-            .collect()
-    }
-}
+pub use crate::codec::fnv1a64;
+use crate::codec::{Dec, Enc};
 
 /// A whole checkpoint file from its two sections.
 pub fn wrap(solver: &[u8], run: &[u8]) -> Vec<u8> {
@@ -221,151 +76,95 @@ pub fn with_run_state(ckpt: &[u8], run: &[u8]) -> Result<Vec<u8>, String> {
     Ok(wrap(solver, run))
 }
 
-/// Solver section: dimension, geometry, kernel, counts, clock, then the owned arrays.
-/// `counts`: the neighbour count of each owned particle in the last search (output only).
-pub(crate) fn encode_solver<const D: usize, G: Geometry<D>, K: Kernel>(
-    s: &Solver<D, G, K>,
+/// Solver section: dimension, geometry, kernel, particle count, the clock, then every owned
+/// particle field in the registry's order (`Particles::encode_owned`), then the neighbour count
+/// of each owned particle in the last search (output only).
+pub fn encode_state<const D: usize>(
+    geometry: &str,
+    kernel: &str,
+    ps: &Particles<D>,
+    clock: &Clock,
     counts: &[u32],
 ) -> Vec<u8> {
-    let ps = &s.ps;
-    let n = ps.n;
     let mut e = Enc::default();
     e.u32(D as u32);
-    e.str(G::NAME);
-    e.str(K::NAME);
-    e.u64(n as u64);
-    e.f64(s.time);
-    e.u64(s.step);
-    e.f64(s.dt);
-    e.f64(s.wall_work);
-    e.f64(s.contact_work);
-    e.vs(&ps.x[..n]);
-    e.vs(&ps.v[..n]);
-    for a in [
-        &ps.m, &ps.rho, &ps.e, &ps.p, &ps.c, &ps.h, // pair-visible scalars
-    ] {
-        e.f64s(&a[..n]);
-    }
-    e.syms(&ps.s[..n]);
-    e.syms(&ps.r[..n]);
-    e.f64s(&ps.dp[..n]);
-    ps.mat[..n].iter().for_each(|&x| e.u16(x));
-    ps.body[..n].iter().for_each(|&x| e.u32(x));
-    ps.id[..n].iter().for_each(|&x| e.u32(x));
-    ps.fixed[..n].iter().for_each(|&x| e.u8(x as u8));
-    for a in [
-        &ps.eps_p,
-        &ps.eps_p_rate,
-        &ps.temp,
-        &ps.damage,
-        &ps.rho0,
-        &ps.h0,
-        &ps.e0,
-    ] {
-        e.f64s(&a[..n]);
-    }
-    e.vs(&ps.a[..n]);
-    e.f64s(&ps.drho[..n]);
-    e.f64s(&ps.de[..n]);
-    e.syms(&ps.ds[..n]);
-    e.vs(&ps.a_wall[..n]);
-    e.vs(&ps.xsph[..n]);
-    e.f64s(&ps.flow[..n]);
+    e.str(geometry);
+    e.str(kernel);
+    e.u64(ps.n as u64);
+    e.f64(clock.time);
+    e.u64(clock.step);
+    e.f64(clock.dt);
+    e.f64(clock.wall_work);
+    e.f64(clock.contact_work);
+    ps.encode_owned(&mut e);
     counts.iter().for_each(|&x| e.u32(x));
     e.0
 }
 
-/// Restore a solver section into `s`, refusing one of another dimension, geometry, kernel or
-/// particle count. `s` is untouched on error. Returns the neighbour counts of the last
-/// search as a list with those counts (its indices are not kept: output only).
-pub(crate) fn decode_solver<const D: usize, G: Geometry<D>, K: Kernel>(
-    s: &mut Solver<D, G, K>,
+/// What a run is, for checking a solver section against it.
+#[derive(Clone, Copy, Debug)]
+pub struct Expect<'a> {
+    pub geometry: &'a str,
+    pub kernel: &'a str,
+    pub particles: usize,
+    pub materials: usize,
+    pub bodies: usize,
+}
+
+/// Read a solver section written by `encode_state`, refusing one of another dimension,
+/// geometry, kernel or particle count, or with out-of-range materials, bodies or ids. Returns
+/// the owned particles (no ghosts), the clock and the neighbour counts of the last search.
+pub fn decode_state<const D: usize>(
     bytes: &[u8],
-) -> Result<NeighbourList, String> {
+    want: &Expect,
+) -> Result<(Particles<D>, Clock, Vec<u32>), String> {
     let mut d = Dec::new(bytes);
     let dim = d.u32()?;
     if dim as usize != D {
         return Err(format!("checkpoint is {dim}D, this run is {D}D"));
     }
     let g = d.str()?;
-    if g != G::NAME {
+    if g != want.geometry {
         return Err(format!(
             "checkpoint geometry is '{g}', this run's is '{}'",
-            G::NAME
+            want.geometry
         ));
     }
     let k = d.str()?;
-    if k != K::NAME {
+    if k != want.kernel {
         return Err(format!(
             "checkpoint kernel is '{k}', this run's is '{}'",
-            K::NAME
+            want.kernel
         ));
     }
     let n = d.u64()?;
-    if n != s.ps.n as u64 {
+    if n != want.particles as u64 {
         return Err(format!(
             "checkpoint has {n} particles, this run has {}",
-            s.ps.n
+            want.particles
         ));
     }
     let n = n as usize;
-    let time = d.f64()?;
-    let step = d.u64()?;
-    let dt = d.f64()?;
-    let wall_work = d.f64()?;
-    let contact_work = d.f64()?;
-    let mut ps = crate::particles::Particles::<D> {
-        n,
-        ..Default::default()
+    let clock = Clock {
+        time: d.f64()?,
+        step: d.u64()?,
+        dt: d.f64()?,
+        wall_work: d.f64()?,
+        contact_work: d.f64()?,
     };
-    ps.x = d.vs(n)?;
-    ps.v = d.vs(n)?;
-    ps.m = d.f64s(n)?;
-    ps.rho = d.f64s(n)?;
-    ps.e = d.f64s(n)?;
-    ps.p = d.f64s(n)?;
-    ps.c = d.f64s(n)?;
-    ps.h = d.f64s(n)?;
-    ps.s = d.syms(n)?;
-    ps.r = d.syms(n)?;
-    ps.dp = d.f64s(n)?;
-    ps.mat = (0..n).map(|_| d.u16()).collect::<Result<_, _>>()?;
-    ps.body = (0..n).map(|_| d.u32()).collect::<Result<_, _>>()?;
-    ps.id = (0..n).map(|_| d.u32()).collect::<Result<_, _>>()?;
-    ps.fixed = (0..n)
-        .map(|_| d.u8().map(|b| b != 0))
-        .collect::<Result<_, _>>()?;
-    ps.eps_p = d.f64s(n)?;
-    ps.eps_p_rate = d.f64s(n)?;
-    ps.temp = d.f64s(n)?;
-    ps.damage = d.f64s(n)?;
-    ps.rho0 = d.f64s(n)?;
-    ps.h0 = d.f64s(n)?;
-    ps.e0 = d.f64s(n)?;
-    ps.a = d.vs(n)?;
-    ps.drho = d.f64s(n)?;
-    ps.de = d.f64s(n)?;
-    ps.ds = d.syms(n)?;
-    ps.a_wall = d.vs(n)?;
-    ps.xsph = d.vs(n)?;
-    ps.flow = d.f64s(n)?;
-    let mut start = Vec::with_capacity(n + 1);
-    start.push(0usize);
-    for _ in 0..n {
-        let c = d.u32()? as usize;
-        start.push(start[start.len() - 1] + c);
-    }
+    let ps = Particles::<D>::decode_owned(&mut d, n)?;
+    let counts = (0..n).map(|_| d.u32()).collect::<Result<Vec<_>, _>>()?;
     d.done()?;
-    if let Some(&m) = ps.mat.iter().find(|&&m| m as usize >= s.mats.len()) {
+    if let Some(&m) = ps.mat.iter().find(|&&m| m as usize >= want.materials) {
         return Err(format!(
             "material {m} out of range: this run has {}",
-            s.mats.len()
+            want.materials
         ));
     }
-    if let Some(&b) = ps.body.iter().find(|&&b| b as usize >= s.body_names.len()) {
+    if let Some(&b) = ps.body.iter().find(|&&b| b as usize >= want.bodies) {
         return Err(format!(
             "body {b} out of range: this run has {}",
-            s.body_names.len()
+            want.bodies
         ));
     }
     let mut seen = vec![false; n];
@@ -374,17 +173,7 @@ pub(crate) fn decode_solver<const D: usize, G: Geometry<D>, K: Kernel>(
             return Err(format!("particle ids are not a permutation (id {i})"));
         }
     }
-    s.ps = ps;
-    s.time = time;
-    s.step = step;
-    s.dt = dt;
-    s.wall_work = wall_work;
-    s.contact_work = contact_work;
-    let total = start[n];
-    Ok(NeighbourList {
-        start,
-        idx: vec![0; total],
-    })
+    Ok((ps, clock, counts))
 }
 
 /// The run driver's state at a checkpoint: where its outputs stand.

@@ -8,8 +8,10 @@
 pub mod bench;
 pub mod boundary;
 pub mod checkpoint;
+pub mod codec;
 pub mod contact;
 pub mod geometry;
+pub mod ghosts;
 pub mod integrate;
 pub mod kernel;
 pub mod material;

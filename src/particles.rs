@@ -1,68 +1,308 @@
-//! Particle state as a struct of arrays.
+//! Particle state as a struct of arrays, declared once (`particle_fields!` below).
 //!
-//! Owned (real) particles are `0..n`. The fields the pair loops read (`x`, `v`, `m`, `rho`,
-//! `e`, `p`, `c`, `h`, `s`, `dp`, `mat`, `body`) are longer: ghosts follow the owned particles,
-//! each a transformed copy of a source (`ghost_src`). Walls, symmetry planes, the axis and, later,
-//! halos of other domains are all ghosts of this one kind.
+//! Owned (real) particles are `0..n`. The pair-visible fields are longer: ghosts follow the
+//! owned particles, each an image of a source (`ghost_src`) made by a transform (`ghost_tf`).
+//! Walls, symmetry planes, the axis and, later, periodic images and halos of other domains are
+//! all ghosts of this one kind (`crate::ghosts`).
+//!
+//! Every per-particle field is one line of the declaration, with its roles:
+//! - `pair { name: T => image, }`: read by the pair loops, so ghosts carry it too. `image` says
+//!   how a ghost gets it from its source: `copy`, `point` (positions), `vector` (velocities),
+//!   `sym` (symmetric tensors), `zero` (recomputed on every particle before use).
+//! - `owned { name: T, }`: owned particles only.
+//! - `lists { name: T, }`: a variable-length list per owned particle (`Ragged`).
+//!
+//! Every field is permuted by the locality sort, counted in the memory figures and written to
+//! checkpoints, in declaration order (which is the checkpoint's byte layout); ghost truncation,
+//! ghost images and their refresh come from the pair roles. Output names and units are in
+//! `crate::output::catalogue`.
 
+use crate::codec::{Codec, Dec, Enc};
 use crate::geometry::{Sym3, V};
+use crate::ghosts::ImageTransform;
 
-#[derive(Clone, Debug, Default)]
-pub struct Particles<const D: usize> {
-    /// number of owned particles
-    pub n: usize,
-    // --- pair-visible, length n + ghosts ---
-    pub x: Vec<V<D>>,
-    /// velocity (between steps: at the half step of the leap-frog)
-    pub v: Vec<V<D>>,
-    pub m: Vec<f64>,
-    pub rho: Vec<f64>,
-    /// specific internal energy (J/kg)
-    pub e: Vec<f64>,
-    pub p: Vec<f64>,
-    /// longitudinal wave speed
-    pub c: Vec<f64>,
-    pub h: Vec<f64>,
-    /// deviatoric stress
-    pub s: Vec<Sym3>,
-    /// artificial stress tensor R (Monaghan 2000)
-    pub r: Vec<Sym3>,
-    /// initial particle spacing (for the artificial-stress W(dp))
-    pub dp: Vec<f64>,
-    pub mat: Vec<u16>,
-    pub body: Vec<u32>,
-    /// for ghosts (index - n): the owned particle they copy
-    pub ghost_src: Vec<u32>,
-    /// for ghosts: which transform made them
-    pub ghost_tf: Vec<u16>,
-    /// for ghosts: the particle (owned or an earlier ghost) they were mirrored from, so that a
-    /// ghost of a ghost can be refreshed from its immediate parent
-    pub ghost_parent: Vec<u32>,
-    // --- owned only, length n ---
-    /// stable identity (initial index), so output order survives locality sorting
-    pub id: Vec<u32>,
-    /// velocity held at its initial value (clamps, rigid anvils, pistons)
-    pub fixed: Vec<bool>,
-    pub eps_p: Vec<f64>,
-    pub eps_p_rate: Vec<f64>,
-    pub temp: Vec<f64>,
-    pub damage: Vec<f64>,
-    /// reference density and smoothing length for h = h0 (rho0/rho)^(1/d)
-    pub rho0: Vec<f64>,
-    pub h0: Vec<f64>,
-    /// initial specific energy (for the energy-based temperature)
-    pub e0: Vec<f64>,
-    /// rates of the last evaluation (also used for the leap-frog prediction)
-    pub a: Vec<V<D>>,
-    pub drho: Vec<f64>,
-    pub de: Vec<f64>,
-    pub ds: Vec<Sym3>,
-    /// acceleration contributed by ghost (wall) neighbours, for the wall-work balance
-    pub a_wall: Vec<V<D>>,
-    /// XSPH velocity correction
-    pub xsph: Vec<V<D>>,
-    /// von Mises flow stress of the last return (for output and plastic work)
-    pub flow: Vec<f64>,
+/// A variable-length list of values per owned particle (compressed rows): e.g. the flaw
+/// activation strains of a Grady-Kipp damage model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ragged<T> {
+    /// row i is `vals[start[i]..start[i + 1]]`; empty (no rows) when the field is unused
+    pub start: Vec<u32>,
+    pub vals: Vec<T>,
+}
+
+impl<T> Default for Ragged<T> {
+    fn default() -> Self {
+        Ragged {
+            start: Vec::new(),
+            vals: Vec::new(),
+        }
+    }
+}
+
+impl<T: Copy + Codec> Ragged<T> {
+    pub fn row(&self, i: usize) -> &[T] {
+        &self.vals[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+    pub fn rows(&self) -> usize {
+        self.start.len().saturating_sub(1)
+    }
+    /// Append a row.
+    pub fn push_row(&mut self, row: &[T]) {
+        if self.start.is_empty() {
+            self.start.push(0);
+        }
+        self.vals.extend_from_slice(row);
+        self.start.push(self.vals.len() as u32);
+    }
+    pub fn permute(&mut self, order: &[u32]) {
+        if self.rows() != order.len() {
+            return;
+        }
+        let mut out = Ragged::default();
+        for &i in order {
+            out.push_row(self.row(i as usize));
+        }
+        *self = out;
+    }
+    pub fn heap_bytes(&self) -> usize {
+        heap_bytes(&self.start) + heap_bytes(&self.vals)
+    }
+    pub fn put(&self, e: &mut Enc) {
+        e.u64(self.rows() as u64);
+        for i in 0..self.rows() {
+            let r = self.row(i);
+            e.u32(r.len() as u32);
+            r.iter().for_each(|x| x.put(e));
+        }
+    }
+    pub fn get(d: &mut Dec) -> Result<Self, String> {
+        let rows = d.count(4)?;
+        let mut out = Ragged::default();
+        let mut row = Vec::new();
+        for _ in 0..rows {
+            let len = d.u32()? as usize;
+            row.clear();
+            for _ in 0..len {
+                row.push(T::get(d)?);
+            }
+            out.push_row(&row);
+        }
+        Ok(out)
+    }
+}
+
+/// How a ghost's value of a pair field comes from its source.
+macro_rules! ghost_image {
+    (copy, $t:expr, $v:expr) => {
+        $v
+    };
+    (point, $t:expr, $v:expr) => {
+        $t.point(&$v)
+    };
+    (vector, $t:expr, $v:expr) => {
+        $t.vector(&$v)
+    };
+    (sym, $t:expr, $v:expr) => {
+        $t.sym(&$v)
+    };
+    (zero, $t:expr, $v:expr) => {
+        Default::default()
+    };
+}
+
+/// Whether a refresh of a ghost's copied state (after its source changed) includes the field.
+macro_rules! is_copy {
+    (copy) => {
+        true
+    };
+    ($other:ident) => {
+        false
+    };
+}
+
+macro_rules! particle_fields {
+    (
+        pair { $( $(#[$pa:meta])* $p:ident : $pt:ty => $pg:ident, )* }
+        owned { $( $(#[$oa:meta])* $o:ident : $ot:ty, )* }
+        lists { $( $(#[$la:meta])* $l:ident : $lt:ty, )* }
+    ) => {
+        #[derive(Clone, Debug, Default)]
+        pub struct Particles<const D: usize> {
+            /// number of owned particles
+            pub n: usize,
+            $( $(#[$pa])* pub $p: Vec<$pt>, )*
+            /// for ghosts (index - n): the owned particle they are an image of
+            pub ghost_src: Vec<u32>,
+            /// for ghosts: which transform made them (an index into the run's image sources)
+            pub ghost_tf: Vec<u16>,
+            /// for ghosts: the particle (owned or an earlier ghost) they were made from, so that
+            /// an image of an image can be refreshed from its immediate parent
+            pub ghost_parent: Vec<u32>,
+            $( $(#[$oa])* pub $o: Vec<$ot>, )*
+            $( $(#[$la])* pub $l: Ragged<$lt>, )*
+        }
+
+        impl<const D: usize> Particles<D> {
+            /// `n` owned particles with every field at its default (zero) value.
+            pub fn with_len(n: usize) -> Self {
+                Particles::<D> {
+                    n,
+                    $( $p: vec![Default::default(); n], )*
+                    ghost_src: Vec::new(),
+                    ghost_tf: Vec::new(),
+                    ghost_parent: Vec::new(),
+                    $( $o: vec![Default::default(); n], )*
+                    $( $l: Ragged::default(), )*
+                }
+            }
+
+            /// Drop all ghosts.
+            pub fn truncate_ghosts(&mut self) {
+                let n = self.n;
+                $( self.$p.truncate(n); )*
+                self.ghost_src.clear();
+                self.ghost_tf.clear();
+                self.ghost_parent.clear();
+            }
+
+            /// Append the image of particle `src` (owned or ghost) under transform `t`, which
+            /// is transform number `tf` of the run.
+            pub fn push_ghost<T: ImageTransform<D> + ?Sized>(&mut self, src: usize, tf: u16, t: &T) {
+                let owned = self.owned_of(src);
+                $(
+                    let val = ghost_image!($pg, t, self.$p[src]);
+                    self.$p.push(val);
+                )*
+                self.ghost_src.push(owned as u32);
+                self.ghost_tf.push(tf);
+                self.ghost_parent.push(src as u32);
+            }
+
+            /// Make ghost `k` the image of `src` under `t` again, as `push_ghost` would (the
+            /// fields that are recomputed on every particle are left as they are).
+            pub fn refresh_ghost<T: ImageTransform<D> + ?Sized>(&mut self, k: usize, src: usize, t: &T) {
+                $(
+                    if stringify!($pg) != "zero" {
+                        self.$p[k] = ghost_image!($pg, t, self.$p[src]);
+                    }
+                )*
+            }
+
+            /// Copy the source's values of the `copy` fields into ghost `k` (after the owned
+            /// particles' density, pressure or sound speed changed).
+            #[inline]
+            pub fn copy_scalars(&mut self, k: usize, src: usize) {
+                $(
+                    if is_copy!($pg) {
+                        self.$p[k] = self.$p[src];
+                    }
+                )*
+            }
+
+            /// Reorder the owned particles by `order` (a permutation of 0..n). Ghosts must be
+            /// absent.
+            pub fn permute(&mut self, order: &[u32]) {
+                assert_eq!(self.x.len(), self.n, "permute with ghosts present");
+                fn ap<T: Copy>(v: &mut Vec<T>, o: &[u32]) {
+                    if v.len() == o.len() {
+                        let new: Vec<T> = o.iter().map(|&i| v[i as usize]).collect();
+                        *v = new;
+                    }
+                }
+                $( ap(&mut self.$p, order); )*
+                $( ap(&mut self.$o, order); )*
+                $( self.$l.permute(order); )*
+            }
+
+            /// Heap bytes the particle arrays hold now (capacity, ghosts included).
+            pub fn heap_bytes(&self) -> usize {
+                0 $( + heap_bytes(&self.$p) )*
+                    + heap_bytes(&self.ghost_src)
+                    + heap_bytes(&self.ghost_tf)
+                    + heap_bytes(&self.ghost_parent)
+                    $( + heap_bytes(&self.$o) )*
+                    $( + self.$l.heap_bytes() )*
+            }
+
+            /// Bytes of the fixed-size arrays per owned particle (ghosts and lists excluded).
+            pub fn bytes_per_particle() -> usize {
+                0 $( + std::mem::size_of::<$pt>() )* $( + std::mem::size_of::<$ot>() )*
+            }
+
+            /// Write every field of the owned particles, in declaration order.
+            pub fn encode_owned(&self, e: &mut Enc) {
+                let n = self.n;
+                $( self.$p[..n].iter().for_each(|x| x.put(e)); )*
+                $( self.$o[..n].iter().for_each(|x| x.put(e)); )*
+                $( self.$l.put(e); )*
+            }
+
+            /// Read `n` owned particles written by `encode_owned` (no ghosts).
+            pub fn decode_owned(d: &mut Dec, n: usize) -> Result<Self, String> {
+                let mut ps = Particles::<D> { n, ..Default::default() };
+                $( ps.$p = (0..n).map(|_| <$pt as Codec>::get(d)).collect::<Result<_, _>>()?; )*
+                $( ps.$o = (0..n).map(|_| <$ot as Codec>::get(d)).collect::<Result<_, _>>()?; )*
+                $(
+                    ps.$l = Ragged::get(d)?;
+                    if ps.$l.rows() != 0 && ps.$l.rows() != n {
+                        return Err(format!("{}: {} rows for {n} particles", stringify!($l), ps.$l.rows()));
+                    }
+                )*
+                Ok(ps)
+            }
+        }
+    };
+}
+
+particle_fields! {
+    pair {
+        x: V<D> => point,
+        /// velocity (between steps: at the half step of the leap-frog)
+        v: V<D> => vector,
+        m: f64 => copy,
+        rho: f64 => copy,
+        /// specific internal energy (J/kg)
+        e: f64 => copy,
+        p: f64 => copy,
+        /// longitudinal wave speed
+        c: f64 => copy,
+        h: f64 => copy,
+        /// deviatoric stress
+        s: Sym3 => sym,
+        /// artificial stress tensor R (Monaghan 2000), computed on every particle from its stress
+        r: Sym3 => zero,
+        /// initial particle spacing (for the artificial-stress W(dp))
+        dp: f64 => copy,
+        mat: u16 => copy,
+        body: u32 => copy,
+    }
+    owned {
+        /// stable identity (initial index), so output order survives locality sorting
+        id: u32,
+        /// velocity held at its initial value (clamps, rigid anvils, pistons)
+        fixed: bool,
+        eps_p: f64,
+        eps_p_rate: f64,
+        temp: f64,
+        damage: f64,
+        /// reference density and smoothing length for h = h0 (rho0/rho)^(1/d)
+        rho0: f64,
+        h0: f64,
+        /// initial specific energy (for the energy-based temperature)
+        e0: f64,
+        /// rates of the last evaluation (also used for the leap-frog prediction)
+        a: V<D>,
+        drho: f64,
+        de: f64,
+        ds: Sym3,
+        /// acceleration contributed by ghost (wall) neighbours, for the wall-work balance
+        a_wall: V<D>,
+        /// XSPH velocity correction
+        xsph: V<D>,
+        /// von Mises flow stress of the last return (for output and plastic work)
+        flow: f64,
+    }
+    lists {}
 }
 
 impl<const D: usize> Particles<D> {
@@ -81,143 +321,40 @@ impl<const D: usize> Particles<D> {
             k
         }
     }
-    /// Copy the scalar state a ghost shares with its source (rho, e, p, c, h) from `src` to `k`.
-    #[inline]
-    pub fn copy_scalars(&mut self, k: usize, src: usize) {
-        self.rho[k] = self.rho[src];
-        self.e[k] = self.e[src];
-        self.p[k] = self.p[src];
-        self.c[k] = self.c[src];
-        self.h[k] = self.h[src];
-    }
+}
 
-    /// Drop all ghosts.
-    pub fn truncate_ghosts(&mut self) {
-        let n = self.n;
-        self.x.truncate(n);
-        self.v.truncate(n);
-        self.m.truncate(n);
-        self.rho.truncate(n);
-        self.e.truncate(n);
-        self.p.truncate(n);
-        self.c.truncate(n);
-        self.h.truncate(n);
-        self.s.truncate(n);
-        self.r.truncate(n);
-        self.dp.truncate(n);
-        self.mat.truncate(n);
-        self.body.truncate(n);
-        self.ghost_src.clear();
-        self.ghost_tf.clear();
-        self.ghost_parent.clear();
-    }
+/// The clock and the work accounts of a run: with the particles, the persistent state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Clock {
+    pub time: f64,
+    pub step: u64,
+    pub dt: f64,
+    /// work done on the particles by the walls since the start
+    pub wall_work: f64,
+    /// work done by the contact repulsion since the start
+    pub contact_work: f64,
+}
 
-    /// Append a ghost copying pair-visible fields of particle `src` (owned or ghost), with the
-    /// transformed position, velocity and stress given. Its artificial stress is computed later
-    /// from its own stress, with every other particle's.
-    pub fn push_ghost(&mut self, src: usize, tf: u16, x: V<D>, v: V<D>, s: Sym3) {
-        let owned = self.owned_of(src);
-        self.x.push(x);
-        self.v.push(v);
-        self.m.push(self.m[src]);
-        self.rho.push(self.rho[src]);
-        self.e.push(self.e[src]);
-        self.p.push(self.p[src]);
-        self.c.push(self.c[src]);
-        self.h.push(self.h[src]);
-        self.s.push(s);
-        self.r.push(Sym3::ZERO);
-        self.dp.push(self.dp[src]);
-        self.mat.push(self.mat[src]);
-        self.body.push(self.body[src]);
-        self.ghost_src.push(owned as u32);
-        self.ghost_tf.push(tf);
-        self.ghost_parent.push(src as u32);
-    }
+/// Global figures of the state (history.csv).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Globals {
+    pub kinetic: f64,
+    pub internal: f64,
+    /// work done on the particles by the walls since the start
+    pub wall_work: f64,
+    /// work done by the contact repulsion between bodies on the motion since the start (it is
+    /// taken from the internal energy of the touching particles, so it is inside `internal`)
+    pub contact_work: f64,
+    pub momentum: [f64; 3],
+}
 
-    /// Reorder the owned particles by `order` (a permutation of 0..n). Ghosts must be absent.
-    pub fn permute(&mut self, order: &[u32]) {
-        assert_eq!(self.x.len(), self.n, "permute with ghosts present");
-        fn ap<T: Copy>(v: &mut Vec<T>, o: &[u32]) {
-            if v.len() == o.len() {
-                let new: Vec<T> = o.iter().map(|&i| v[i as usize]).collect();
-                *v = new;
-            }
-        }
-        ap(&mut self.x, order);
-        ap(&mut self.v, order);
-        ap(&mut self.m, order);
-        ap(&mut self.rho, order);
-        ap(&mut self.e, order);
-        ap(&mut self.p, order);
-        ap(&mut self.c, order);
-        ap(&mut self.h, order);
-        ap(&mut self.s, order);
-        ap(&mut self.r, order);
-        ap(&mut self.dp, order);
-        ap(&mut self.mat, order);
-        ap(&mut self.body, order);
-        ap(&mut self.id, order);
-        ap(&mut self.fixed, order);
-        ap(&mut self.eps_p, order);
-        ap(&mut self.eps_p_rate, order);
-        ap(&mut self.temp, order);
-        ap(&mut self.damage, order);
-        ap(&mut self.rho0, order);
-        ap(&mut self.h0, order);
-        ap(&mut self.e0, order);
-        ap(&mut self.a, order);
-        ap(&mut self.drho, order);
-        ap(&mut self.de, order);
-        ap(&mut self.ds, order);
-        ap(&mut self.a_wall, order);
-        ap(&mut self.xsph, order);
-        ap(&mut self.flow, order);
+impl Globals {
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.internal
     }
-
-    /// Heap bytes the particle arrays hold now (capacity, ghosts included).
-    pub fn heap_bytes(&self) -> usize {
-        heap_bytes(&self.x)
-            + heap_bytes(&self.v)
-            + heap_bytes(&self.m)
-            + heap_bytes(&self.rho)
-            + heap_bytes(&self.e)
-            + heap_bytes(&self.p)
-            + heap_bytes(&self.c)
-            + heap_bytes(&self.h)
-            + heap_bytes(&self.s)
-            + heap_bytes(&self.r)
-            + heap_bytes(&self.dp)
-            + heap_bytes(&self.mat)
-            + heap_bytes(&self.body)
-            + heap_bytes(&self.ghost_src)
-            + heap_bytes(&self.ghost_tf)
-            + heap_bytes(&self.ghost_parent)
-            + heap_bytes(&self.id)
-            + heap_bytes(&self.fixed)
-            + heap_bytes(&self.eps_p)
-            + heap_bytes(&self.eps_p_rate)
-            + heap_bytes(&self.temp)
-            + heap_bytes(&self.damage)
-            + heap_bytes(&self.rho0)
-            + heap_bytes(&self.h0)
-            + heap_bytes(&self.e0)
-            + heap_bytes(&self.a)
-            + heap_bytes(&self.drho)
-            + heap_bytes(&self.de)
-            + heap_bytes(&self.ds)
-            + heap_bytes(&self.a_wall)
-            + heap_bytes(&self.xsph)
-            + heap_bytes(&self.flow)
-    }
-
-    /// Approximate bytes held per owned particle (all arrays, ghosts excluded).
-    pub fn bytes_per_particle() -> usize {
-        let v = std::mem::size_of::<V<D>>();
-        let s = std::mem::size_of::<Sym3>();
-        // x v a a_wall xsph; m rho e p c h dp + eps_p rate temp damage rho0 h0 e0 drho de flow; s r ds;
-        // mat body id
-        5 * v + 17 * 8 + 3 * s + 2 + 4 + 4 + 1
+    /// The conserved total: kinetic + internal - wall work.
+    pub fn balance(&self) -> f64 {
+        self.total() - self.wall_work
     }
 }
 

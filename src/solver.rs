@@ -4,14 +4,16 @@
 //! each combination is compiled once with no branching on them in the hot loops.
 
 use crate::boundary::{self, Plane};
+use crate::checkpoint;
 use crate::contact::{self, ContactParams, ContactRates};
 use crate::geometry::{Geometry, Sym3, T3, V};
+use crate::ghosts;
 use crate::integrate::{particle_dt, StepLimits};
 use crate::kernel::Kernel;
 use crate::material::{Material, TemperatureModel};
 use crate::neighbours::{self, CellGrid, NeighbourList, SearchKind};
 use crate::output::Frame;
-use crate::particles::{heap_bytes, Particles};
+use crate::particles::{heap_bytes, Clock, Particles};
 use crate::sph::{self, Correction, Dissipation, Forces, Rates};
 use rayon::prelude::*;
 use std::marker::PhantomData;
@@ -101,28 +103,7 @@ pub struct ParticleInit<const D: usize> {
     pub fixed: bool,
 }
 
-/// Global figures of the state (history.csv).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Globals {
-    pub kinetic: f64,
-    pub internal: f64,
-    /// work done on the particles by the walls since the start
-    pub wall_work: f64,
-    /// work done by the contact repulsion between bodies on the motion since the start (it is
-    /// taken from the internal energy of the touching particles, so it is inside `internal`)
-    pub contact_work: f64,
-    pub momentum: [f64; 3],
-}
-
-impl Globals {
-    pub fn total(&self) -> f64 {
-        self.kinetic + self.internal
-    }
-    /// The conserved total: kinetic + internal - wall work.
-    pub fn balance(&self) -> f64 {
-        self.total() - self.wall_work
-    }
-}
+pub use crate::particles::Globals;
 
 /// Why a run stopped numerically.
 #[derive(Clone, Debug, PartialEq)]
@@ -210,42 +191,28 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         body_names: Vec<String>,
     ) -> Self {
         let n = init.len();
-        let mut ps = Particles::<D> {
-            n,
-            ..Default::default()
-        };
+        // every field starts at zero; the initial state sets the rest
+        let mut ps = Particles::<D>::with_len(n);
         for (k, p) in init.iter().enumerate() {
-            ps.x.push(p.x);
-            ps.v.push(p.v);
-            ps.m.push(p.mass);
-            ps.rho.push(p.rho);
-            ps.e.push(p.e);
-            ps.h.push(p.h);
-            ps.s.push(Sym3::ZERO);
-            ps.r.push(Sym3::ZERO);
-            ps.dp.push(p.spacing);
-            ps.mat.push(p.mat);
-            ps.body.push(p.body);
-            ps.fixed.push(p.fixed);
-            ps.id.push(k as u32);
-            ps.eps_p.push(0.0);
-            ps.eps_p_rate.push(0.0);
-            ps.temp.push(p.temperature);
-            ps.damage.push(0.0);
-            ps.rho0.push(p.rho);
-            ps.h0.push(p.h);
-            ps.e0.push(p.e);
-            ps.a.push(V::ZERO);
-            ps.drho.push(0.0);
-            ps.de.push(0.0);
-            ps.ds.push(Sym3::ZERO);
-            ps.a_wall.push(V::ZERO);
-            ps.xsph.push(V::ZERO);
             let m = &mats[p.mat as usize];
-            ps.flow
-                .push(m.strength.flow_stress(0.0, 0.0, p.temperature));
-            ps.p.push(m.eos.pressure(m.rho0, p.rho, p.e));
-            ps.c.push(m.wave_speed2(p.rho, p.e).sqrt());
+            ps.x[k] = p.x;
+            ps.v[k] = p.v;
+            ps.m[k] = p.mass;
+            ps.rho[k] = p.rho;
+            ps.e[k] = p.e;
+            ps.h[k] = p.h;
+            ps.dp[k] = p.spacing;
+            ps.mat[k] = p.mat;
+            ps.body[k] = p.body;
+            ps.fixed[k] = p.fixed;
+            ps.id[k] = k as u32;
+            ps.temp[k] = p.temperature;
+            ps.rho0[k] = p.rho;
+            ps.h0[k] = p.h;
+            ps.e0[k] = p.e;
+            ps.flow[k] = m.strength.flow_stress(0.0, 0.0, p.temperature);
+            ps.p[k] = m.eos.pressure(m.rho0, p.rho, p.e);
+            ps.c[k] = m.wave_speed2(p.rho, p.e).sqrt();
         }
         let mut s = Solver {
             ps,
@@ -383,7 +350,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
     fn rebuild_lists(&mut self) {
         let skin = self.settings.neighbour_skin.max(0.0);
         let support = K::SUPPORT * (1.0 + skin);
-        boundary::make_ghosts_with_skin(&mut self.ps, &self.planes, K::SUPPORT, skin);
+        ghosts::make(&mut self.ps, &self.planes, K::SUPPORT, skin);
         self.nl = match self.settings.search {
             SearchKind::CellList => {
                 neighbours::cell_list(&mut self.grid, &self.ps.x, &self.ps.h, self.ps.n, support)
@@ -418,13 +385,13 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             self.rebuild_lists();
         }
         if self.settings.neighbour_skin > 0.0 {
-            boundary::refresh_images(&mut self.ps, &self.planes, K::SUPPORT, &mut self.live);
+            ghosts::refresh(&mut self.ps, &self.planes, K::SUPPORT, &mut self.live);
         }
         if self.settings.density == DensityMode::Summation {
             let rho = sph::summation_density::<D, G, K>(&self.ps, &self.nl);
             self.ps.rho[..self.ps.n].copy_from_slice(&rho);
             self.update_eos();
-            boundary::refresh_ghosts(&mut self.ps);
+            ghosts::sync_state(&mut self.ps);
         }
         self.update_art_stress();
         sph::rates::<D, G, K>(
@@ -443,7 +410,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         }
         let corr = if self.settings.gradient_correction == Correction::Full {
             // a ghost's neighbourhood is its source's mirrored: C_ghost = R C_src R
-            mirrored_to_ghosts(
+            ghosts::sync_t3(
                 &mut self.corr,
                 self.rates.iter().map(|r| r.corr),
                 &self.ps,
@@ -460,7 +427,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             .is_some_and(|a| a.form == sph::ArtificialStressForm::Consistent);
         let share = if consistent {
             // the share tensor of the consistent artificial stress, mirrored the same way
-            mirrored_to_ghosts(
+            ghosts::sync_t3(
                 &mut self.as_share,
                 self.rates.iter().map(|r| r.as_share),
                 &self.ps,
@@ -958,30 +925,37 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Simulation for Solver<D, G, K> {
     }
     fn save_checkpoint(&self) -> Vec<u8> {
         let counts: Vec<u32> = (0..self.ps.n).map(|i| self.nl_count(i) as u32).collect();
-        crate::checkpoint::wrap(&crate::checkpoint::encode_solver(self, &counts), &[])
+        let clock = Clock {
+            time: self.time,
+            step: self.step,
+            dt: self.dt,
+            wall_work: self.wall_work,
+            contact_work: self.contact_work,
+        };
+        let state = checkpoint::encode_state(G::NAME, K::NAME, &self.ps, &clock, &counts);
+        checkpoint::wrap(&state, &[])
     }
     fn load_checkpoint(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let (solver, _) = crate::checkpoint::sections(bytes)?;
-        self.nl = crate::checkpoint::decode_solver(self, solver)?;
-        // the decoded list holds only the counts: build the lists and ghosts at the next step
-        self.counts.clear();
+        let (solver, _) = checkpoint::sections(bytes)?;
+        let want = checkpoint::Expect {
+            geometry: G::NAME,
+            kernel: K::NAME,
+            particles: self.ps.n,
+            materials: self.mats.len(),
+            bodies: self.body_names.len(),
+        };
+        let (ps, clock, counts) = checkpoint::decode_state::<D>(solver, &want)?;
+        self.ps = ps;
+        self.time = clock.time;
+        self.step = clock.step;
+        self.dt = clock.dt;
+        self.wall_work = clock.wall_work;
+        self.contact_work = clock.contact_work;
+        // the neighbour counts of the last search stand until the lists and ghosts are built
+        // again at the next step
+        self.nl = NeighbourList::default();
+        self.counts = counts;
         self.lists_valid = false;
         Ok(())
-    }
-}
-
-/// `out` = the owned particles' tensors, then each ghost's: its source's mirrored, R T R.
-fn mirrored_to_ghosts<const D: usize>(
-    out: &mut Vec<T3>,
-    owned: impl Iterator<Item = T3>,
-    ps: &Particles<D>,
-    planes: &[Plane<D>],
-) {
-    out.clear();
-    out.extend(owned);
-    for g in 0..ps.n_ghosts() {
-        let src = ps.ghost_src[g] as usize;
-        let t = planes[ps.ghost_tf[g] as usize].mirror_matrix(&out[src]);
-        out.push(t);
     }
 }

@@ -1200,7 +1200,7 @@ mod tests {
     /// Mirror ghosts of the axis r = 0 for `ps`, then the rate and force passes (axisymmetric,
     /// all-pair lists, viscosity and heat).
     fn axis_passes(ps: &mut Particles<2>, mats: &[Material]) -> Vec<Forces<2>> {
-        use crate::boundary::{make_ghosts, Plane, Slip, WallKind};
+        use crate::boundary::{Plane, Slip, WallKind};
         let axis = Plane {
             point: V([0.0, 0.0]),
             normal: V([1.0, 0.0]),
@@ -1209,7 +1209,7 @@ mod tests {
             repulsion: None,
             is_wall: false,
         };
-        make_ghosts(ps, &[axis], 2.0);
+        crate::ghosts::make(ps, &[axis], 2.0, 0.0);
         let nl = crate::neighbours::all_pair(&ps.x, &ps.h, ps.n, 2.0);
         let mut r = Vec::new();
         rates::<2, Axisymmetric, CubicSpline>(ps, &nl, mats, &diss(), Correction::Off, &mut r);

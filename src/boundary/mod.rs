@@ -1,11 +1,9 @@
-//! Boundaries as ghosts: rigid walls (type II mirror particles, physics.md section 7),
-//! symmetry planes and the axis of an axisymmetric run are all mirror planes that make ghost
-//! copies of the particles near them. Planes are applied in turn to owned particles and to the
-//! ghosts already made, so two planes meeting at a corner also fill the corner.
+//! Planes: rigid walls (type II mirror particles, physics.md section 7), symmetry planes and
+//! the axis of an axisymmetric run are mirror planes, image sources of `crate::ghosts`.
 //! Type I walls (Monaghan 1994 repulsive force) act directly on the particles near the plane.
 
 use crate::geometry::{Sym3, T3, V};
-use crate::particles::Particles;
+use crate::ghosts::{ImageSource, ImageTransform};
 
 /// Velocity condition of a mirror plane.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -96,98 +94,33 @@ impl<const D: usize> Plane<D> {
     }
 }
 
-/// Make the ghosts of every mirror plane. `reach(i)` is the distance within which particle i's
-/// image is needed (support times its smoothing length).
-pub fn make_ghosts<const D: usize>(ps: &mut Particles<D>, planes: &[Plane<D>], support: f64) {
-    make_ghosts_with_skin(ps, planes, support, 0.0);
-}
-
-/// `make_ghosts` for a Verlet list with a skin (a fraction of the reach): the images are made
-/// within (support hmax)(1 + skin) of a plane, and also for sources up to skin support hmax
-/// behind it (a ghost of another plane may move onto the material side before the next
-/// rebuild). `refresh_images` then keeps, step by step, only the ghosts `make_ghosts` would make.
-/// With skin = 0 this is `make_ghosts` exactly.
-pub fn make_ghosts_with_skin<const D: usize>(
-    ps: &mut Particles<D>,
-    planes: &[Plane<D>],
-    support: f64,
-    skin: f64,
-) {
-    ps.truncate_ghosts();
-    let hmax = ps.h.iter().cloned().fold(0.0, f64::max);
-    let reach = support * hmax * (1.0 + skin);
-    let behind = -(support * hmax * skin);
-    for (k, pl) in planes.iter().enumerate() {
-        if !pl.makes_ghosts() {
-            continue;
-        }
-        let count = ps.total();
-        for i in 0..count {
-            let d = pl.distance(&ps.x[i]);
-            if d >= behind && d < reach {
-                let x = pl.mirror_point(&ps.x[i]);
-                let v = pl.mirror_velocity(&ps.v[i]);
-                let s = pl.mirror_tensor(&ps.s[i]);
-                ps.push_ghost(i, k as u16, x, v, s);
-            }
-        }
+impl<const D: usize> ImageTransform<D> for Plane<D> {
+    #[inline]
+    fn point(&self, x: &V<D>) -> V<D> {
+        self.mirror_point(x)
+    }
+    #[inline]
+    fn vector(&self, v: &V<D>) -> V<D> {
+        self.mirror_velocity(v)
+    }
+    #[inline]
+    fn sym(&self, s: &Sym3) -> Sym3 {
+        self.mirror_tensor(s)
+    }
+    #[inline]
+    fn mat(&self, t: &T3) -> T3 {
+        self.mirror_matrix(t)
     }
 }
 
-/// Between rebuilds of a Verlet list: refresh every ghost from its immediate parent's current
-/// state, in creation order (a parent before its children), as `make_ghosts` computes it
-/// (position and velocity mirrored, stress mirrored, rho, e, p, c, h copied). A ghost that
-/// `make_ghosts` would not make at the current state (its parent not made, or the parent
-/// behind the plane or beyond the reach support hmax) is put at infinity, where no pair test
-/// finds it: the ghosts in range are then exactly those of `make_ghosts`, in the same relative
-/// order. `live` is a work buffer. Returns the number of ghosts in use.
-pub fn refresh_images<const D: usize>(
-    ps: &mut Particles<D>,
-    planes: &[Plane<D>],
-    support: f64,
-    live: &mut Vec<bool>,
-) -> usize {
-    let n = ps.n;
-    live.clear();
-    if ps.n_ghosts() == 0 {
-        return 0;
+impl<const D: usize> ImageSource<D> for Plane<D> {
+    fn makes_images(&self) -> bool {
+        self.makes_ghosts()
     }
-    let hmax = ps.h[..n].iter().cloned().fold(0.0, f64::max);
-    let reach = support * hmax;
-    live.resize(ps.n_ghosts(), false);
-    let mut used = 0;
-    for g in 0..ps.n_ghosts() {
-        let k = n + g;
-        let p = ps.ghost_parent[g] as usize;
-        let pl = &planes[ps.ghost_tf[g] as usize];
-        let parent_live = p < n || live[p - n];
-        let d = if parent_live {
-            pl.distance(&ps.x[p])
-        } else {
-            -1.0
-        };
-        if parent_live && d >= 0.0 && d < reach {
-            live[g] = true;
-            used += 1;
-            ps.x[k] = pl.mirror_point(&ps.x[p]);
-            ps.v[k] = pl.mirror_velocity(&ps.v[p]);
-            ps.s[k] = pl.mirror_tensor(&ps.s[p]);
-            ps.copy_scalars(k, p);
-        } else {
-            ps.x[k] = V([f64::INFINITY; D]);
-        }
-    }
-    used
-}
-
-/// Copy the scalar state of the owned particles into their ghosts again (after the owned
-/// density, pressure or sound speed changed, e.g. by summation density).
-pub fn refresh_ghosts<const D: usize>(ps: &mut Particles<D>) {
-    let n = ps.n;
-    for g in 0..ps.n_ghosts() {
-        let k = n + g;
-        let src = ps.ghost_src[g] as usize;
-        ps.copy_scalars(k, src);
+    #[inline]
+    fn needs_image(&self, x: &V<D>, reach: f64, behind: f64) -> bool {
+        let d = self.distance(x);
+        d >= behind && d < reach
     }
 }
 

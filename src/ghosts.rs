@@ -1,0 +1,139 @@
+//! The one ghost mechanism. An image source (a mirror wall, a symmetry plane, the axis of an
+//! axisymmetric run; later periodic images and the halos of other domains) says which particles
+//! need an image and how positions, velocities and tensors transform. Ghosts are made, refreshed
+//! between Verlet rebuilds and given the values of per-particle results only here:
+//! - the state fields, by their roles in `particles` (`push_ghost`, `refresh_ghost`,
+//!   `copy_scalars`);
+//! - the results of a pass that the next pass reads on ghosts, by `sync_scalar` and `sync_t3`
+//!   (the written-down payload, as LAMMPS's forward communication).
+//!
+//! No pass reads a ghost's value through its source's index.
+
+use crate::geometry::{Sym3, T3, V};
+use crate::particles::Particles;
+
+/// How an image maps the quantities of its source.
+pub trait ImageTransform<const D: usize> {
+    fn point(&self, x: &V<D>) -> V<D>;
+    fn vector(&self, v: &V<D>) -> V<D>;
+    fn sym(&self, s: &Sym3) -> Sym3;
+    /// a general matrix of the first D axes (the gradient correction, share tensors)
+    fn mat(&self, t: &T3) -> T3;
+}
+
+/// Something that makes images of particles.
+pub trait ImageSource<const D: usize>: ImageTransform<D> {
+    /// whether it makes images at all (a purely repulsive wall does not)
+    fn makes_images(&self) -> bool;
+    /// the image of a particle at `x` is needed: within `reach` of the boundary on the material
+    /// side, or up to `-behind` behind it
+    fn needs_image(&self, x: &V<D>, reach: f64, behind: f64) -> bool;
+}
+
+/// Make the images of every source, in turn, of the owned particles and of the ghosts made
+/// before (two planes at a corner also fill the corner). The reach is support hmax (1 + skin);
+/// with a skin, sources up to skin support hmax behind a plane get images too (a ghost of
+/// another plane may move onto the material side before the next rebuild). `refresh` then
+/// keeps, step by step, only the ghosts that `make` would make. With skin 0 the images are
+/// exactly those within support hmax.
+pub fn make<const D: usize, S: ImageSource<D>>(
+    ps: &mut Particles<D>,
+    sources: &[S],
+    support: f64,
+    skin: f64,
+) {
+    ps.truncate_ghosts();
+    let hmax = ps.h.iter().cloned().fold(0.0, f64::max);
+    let reach = support * hmax * (1.0 + skin);
+    let behind = -(support * hmax * skin);
+    for (k, src) in sources.iter().enumerate() {
+        if !src.makes_images() {
+            continue;
+        }
+        let count = ps.total();
+        for i in 0..count {
+            if src.needs_image(&ps.x[i], reach, behind) {
+                ps.push_ghost(i, k as u16, src);
+            }
+        }
+    }
+}
+
+/// Between rebuilds of a Verlet list: refresh every ghost from its immediate parent's current
+/// state, in creation order (a parent before its children), as `make` computes it. A ghost that
+/// `make` would not make at the current state (its parent not made, or the parent behind the
+/// plane or beyond the reach support hmax) is put at infinity, where no pair test finds it: the
+/// ghosts in range are then exactly those of `make`, in the same relative order. `live` is a
+/// work buffer. Returns the number of ghosts in use.
+pub fn refresh<const D: usize, S: ImageSource<D>>(
+    ps: &mut Particles<D>,
+    sources: &[S],
+    support: f64,
+    live: &mut Vec<bool>,
+) -> usize {
+    let n = ps.n;
+    live.clear();
+    if ps.n_ghosts() == 0 {
+        return 0;
+    }
+    let hmax = ps.h[..n].iter().cloned().fold(0.0, f64::max);
+    let reach = support * hmax;
+    live.resize(ps.n_ghosts(), false);
+    let mut used = 0;
+    for g in 0..ps.n_ghosts() {
+        let k = n + g;
+        let p = ps.ghost_parent[g] as usize;
+        let src = &sources[ps.ghost_tf[g] as usize];
+        let parent_live = p < n || live[p - n];
+        if parent_live && src.needs_image(&ps.x[p], reach, 0.0) {
+            live[g] = true;
+            used += 1;
+            ps.refresh_ghost(k, p, src);
+        } else {
+            ps.x[k] = V([f64::INFINITY; D]);
+        }
+    }
+    used
+}
+
+/// Copy the state fields of the owned particles into their ghosts again (after the owned
+/// density, pressure or sound speed changed, e.g. by summation density).
+pub fn sync_state<const D: usize>(ps: &mut Particles<D>) {
+    let n = ps.n;
+    for g in 0..ps.n_ghosts() {
+        let src = ps.ghost_src[g] as usize;
+        ps.copy_scalars(n + g, src);
+    }
+}
+
+/// `out` = the owned particles' values, then each ghost's: its source's (a scalar is the same
+/// on every image).
+pub fn sync_scalar<const D: usize>(
+    out: &mut Vec<f64>,
+    owned: impl Iterator<Item = f64>,
+    ps: &Particles<D>,
+) {
+    out.clear();
+    out.extend(owned);
+    for g in 0..ps.n_ghosts() {
+        let v = out[ps.ghost_src[g] as usize];
+        out.push(v);
+    }
+}
+
+/// `out` = the owned particles' tensors, then each ghost's: its parent's, transformed (a
+/// mirror's R T R; an image of an image composes both transforms).
+pub fn sync_t3<const D: usize, S: ImageSource<D>>(
+    out: &mut Vec<T3>,
+    owned: impl Iterator<Item = T3>,
+    ps: &Particles<D>,
+    sources: &[S],
+) {
+    out.clear();
+    out.extend(owned);
+    for g in 0..ps.n_ghosts() {
+        let parent = ps.ghost_parent[g] as usize;
+        let t = sources[ps.ghost_tf[g] as usize].mat(&out[parent]);
+        out.push(t);
+    }
+}
