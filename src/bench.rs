@@ -5,8 +5,8 @@ use crate::geometry::{Cartesian, Geometry, V};
 use crate::kernel::CubicSpline;
 use crate::material::library;
 use crate::neighbours::SearchKind;
+use crate::physics::{ArtificialStress, Heat};
 use crate::solver::{ParticleInit, Settings, Simulation, Solver, DEFAULT_SKIN};
-use crate::sph::{ArtificialStress, Heat};
 use serde::Serialize;
 use std::time::Instant;
 

@@ -8,7 +8,7 @@
 //!   mu_ij = 2 m_i m_j/(m_i + m_j) so that the pair forces are equal and opposite, and
 //!   r0 = r0_over_dx (dx_i + dx_j)/2. It only pushes apart, so the interface carries no tension;
 //!   it grows without bound as r -> 0, so the bodies do not pass through each other.
-//! - the Monaghan (1992) artificial viscosity Pi_ij of `sph::pi_ij` between approaching pairs
+//! - the Monaghan (1992) artificial viscosity Pi_ij of `physics::viscosity::pi_ij` between approaching pairs
 //!   (zero for receding ones), with its heating, as in the plain sums: it damps the impact at
 //!   the interface and turns the lost kinetic energy into internal energy.
 //!
@@ -23,9 +23,9 @@
 
 use crate::geometry::{Geometry, V};
 use crate::kernel::Kernel;
-use crate::neighbours::{within, NeighbourList};
+use crate::neighbours::{pairs, NeighbourList};
 use crate::particles::Particles;
-use crate::sph::{pi_ij, Viscosity};
+use crate::physics::{pi_ij, Viscosity};
 use rayon::prelude::*;
 
 /// Contact parameters of a run.
@@ -121,15 +121,12 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
             let mi = ps.m[i];
             let etai = ps.rho[i] * G::volume_weight(&xi);
             let mut r = ContactRates::<D>::default();
-            for &j in cross.of(i) {
-                let j = j as usize;
-                let xij = xi - ps.x[j];
-                let r2 = xij.norm2();
-                // skin candidates of a Verlet list are skipped before anything is computed
-                if r2 <= 0.0 || !within(K::SUPPORT, ps.h[i], ps.h[j], r2) {
+            for p in pairs::in_range::<D, K>(ps, cross, i) {
+                if p.r2 <= 0.0 {
                     continue;
                 }
-                let rr = r2.sqrt();
+                let (j, xij, r2) = (p.j, p.xij, p.r2);
+                let rr = p.r();
                 let r0 = c.r0_over_dx * 0.5 * (ps.dp[i] + ps.dp[j]);
                 let (f, k) = repulsion(c, rr, r0);
                 if f != 0.0 {
@@ -141,7 +138,7 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
                     r.stiffness += w * k;
                 }
                 if c.viscosity && rr < r0 {
-                    // the viscous part of the plain momentum and energy sums (sph::forces)
+                    // the viscous part of the plain momentum and energy sums (physics::force_pass)
                     let hbar = 0.5 * (ps.h[i] + ps.h[j]);
                     let etaj = ps.rho[j] * G::volume_weight(&ps.x[j]);
                     let vij = vi - ps.v[j];

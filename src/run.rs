@@ -11,11 +11,11 @@ use crate::kernel::{CubicSpline, Gaussian, Kernel, Lucy, WendlandC2};
 use crate::neighbours::SearchKind;
 use crate::output::png::{field_picture, PictureOptions};
 use crate::output::{csv::CsvWriter, pvd::PvdSeries, summary, vtu, Frame};
+use crate::physics::{ArtificialStress, ArtificialStressForm, Correction, Dissipation, Heat};
 use crate::scenario::{self, BodySeeds, GradientCorrection, KernelChoice, Scenario, ScenarioError};
 use crate::solver::{
     DensityMode, Fault, Globals, ParticleInit, Settings, Simulation, Smoothing, Solver,
 };
-use crate::sph::{ArtificialStress, ArtificialStressForm, Correction, Dissipation, Heat};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -6,7 +6,7 @@
 use crate::boundary::{self, Plane};
 use crate::checkpoint;
 use crate::contact::{self, ContactParams, ContactRates};
-use crate::geometry::{Geometry, Sym3, T3, V};
+use crate::geometry::{Geometry, Sym3, V};
 use crate::ghosts;
 use crate::integrate::{particle_dt, StepLimits};
 use crate::kernel::Kernel;
@@ -14,7 +14,7 @@ use crate::material::{Material, TemperatureModel};
 use crate::neighbours::{self, CellGrid, NeighbourList, SearchKind};
 use crate::output::Frame;
 use crate::particles::{heap_bytes, Clock, Particles};
-use crate::sph::{self, Correction, Dissipation, Forces, Rates};
+use crate::physics::{self, Correction, Dissipation, Forces, Payload, Rates};
 use rayon::prelude::*;
 use std::marker::PhantomData;
 
@@ -155,12 +155,10 @@ pub struct Solver<const D: usize, G: Geometry<D>, K: Kernel> {
     cross: NeighbourList,
     contact: Vec<ContactRates<D>>,
     rates: Vec<Rates<D>>,
-    /// the gradient correction of owned particles and ghosts (full correction only)
-    corr: Vec<T3>,
-    /// the consistent artificial stress's share tensors, ghosts included
-    as_share: Vec<T3>,
+    /// what the force pass reads of the rate pass on ghosts too
+    payload: Payload,
     forces: Vec<Forces<D>>,
-    force_pre: Vec<sph::ForcePre>,
+    force_pre: Vec<physics::ForcePre>,
     /// the Verlet lists: false forces a rebuild at the next evaluation
     lists_valid: bool,
     /// owned positions, smoothing lengths and planes at the last rebuild
@@ -230,8 +228,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             cross: NeighbourList::default(),
             contact: Vec::new(),
             rates: Vec::new(),
-            corr: Vec::new(),
-            as_share: Vec::new(),
+            payload: Payload::default(),
             forces: Vec::new(),
             force_pre: Vec::new(),
             lists_valid: false,
@@ -265,8 +262,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             + self.cross.heap_bytes()
             + heap_bytes(&self.contact)
             + heap_bytes(&self.rates)
-            + heap_bytes(&self.corr)
-            + heap_bytes(&self.as_share)
+            + self.payload.heap_bytes()
             + heap_bytes(&self.forces)
             + heap_bytes(&self.force_pre)
             + heap_bytes(&self.x_build)
@@ -324,7 +320,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
                 *r = if mats[mat[i] as usize].strength.has_deviatoric() {
                     // R = -eps sigma/(rho eta), as the stress enters the pair sums
                     let rho_eff = rho[i] * G::volume_weight(&x[i]).sqrt();
-                    sph::artificial_stress_tensor(ast.eps, p[i], &s[i], rho_eff)
+                    physics::artificial_stress_tensor(ast.eps, p[i], &s[i], rho_eff)
                 } else {
                     Sym3::ZERO
                 };
@@ -388,13 +384,13 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             ghosts::refresh(&mut self.ps, &self.planes, K::SUPPORT, &mut self.live);
         }
         if self.settings.density == DensityMode::Summation {
-            let rho = sph::summation_density::<D, G, K>(&self.ps, &self.nl);
+            let rho = physics::summation_density::<D, G, K>(&self.ps, &self.nl);
             self.ps.rho[..self.ps.n].copy_from_slice(&rho);
             self.update_eos();
             ghosts::sync_state(&mut self.ps);
         }
         self.update_art_stress();
-        sph::rates::<D, G, K>(
+        physics::rates::<D, G, K>(
             &self.ps,
             &self.nl,
             &self.mats,
@@ -408,42 +404,20 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         if self.settings.neighbour_skin > 0.0 {
             self.counts.extend(self.rates.iter().map(|r| r.neighbours));
         }
-        let corr = if self.settings.gradient_correction == Correction::Full {
-            // a ghost's neighbourhood is its source's mirrored: C_ghost = R C_src R
-            ghosts::sync_t3(
-                &mut self.corr,
-                self.rates.iter().map(|r| r.corr),
-                &self.ps,
-                &self.planes,
-            );
-            Some(&self.corr[..])
-        } else {
-            None
-        };
-        let consistent = self
-            .settings
-            .dissipation
-            .art_stress
-            .is_some_and(|a| a.form == sph::ArtificialStressForm::Consistent);
-        let share = if consistent {
-            // the share tensor of the consistent artificial stress, mirrored the same way
-            ghosts::sync_t3(
-                &mut self.as_share,
-                self.rates.iter().map(|r| r.as_share),
-                &self.ps,
-                &self.planes,
-            );
-            Some(&self.as_share[..])
-        } else {
-            None
-        };
-        sph::forces::<D, G, K>(
+        // the forward payload of the rate pass onto the ghosts
+        self.payload.sync(
+            &self.ps,
+            &self.rates,
+            &self.settings.dissipation,
+            self.settings.gradient_correction == Correction::Full,
+            &self.planes,
+        );
+        physics::forces::<D, G, K>(
             &self.ps,
             &self.nl,
             &self.rates,
             &self.settings.dissipation,
-            corr,
-            share,
+            &self.payload,
             &mut self.force_pre,
             &mut self.forces,
         );

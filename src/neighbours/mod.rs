@@ -4,6 +4,8 @@
 //! in ascending j. Lists are built per particle in parallel, without shared writes, and are
 //! identical whatever the thread count.
 
+pub mod pairs;
+
 use crate::geometry::V;
 use crate::particles::heap_bytes;
 use rayon::prelude::*;

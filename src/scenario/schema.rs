@@ -180,7 +180,7 @@ pub struct CheckpointSpec {
 }
 
 /// Monaghan (1992) artificial viscosity: the solver's own settings.
-pub use crate::sph::{Viscosity, ViscositySwitch};
+pub use crate::physics::{Viscosity, ViscositySwitch};
 
 /// Artificial heat (Liu & Liu eq. 4.74).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

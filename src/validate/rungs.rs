@@ -415,7 +415,7 @@ fn jaumann_rotation(quick: bool, _out: Option<&Path>) -> Result<Vec<RungResult>,
     let mut at_eighth = Sym3::ZERO;
     let mats = sim.mats.clone();
     // the rate pass alone: no XSPH, no artificial stress, no viscosity switch
-    let diss = crate::sph::Dissipation {
+    let diss = crate::physics::Dissipation {
         viscosity: Default::default(),
         heat: None,
         art_stress: None,
@@ -433,12 +433,12 @@ fn jaumann_rotation(quick: bool, _out: Option<&Path>) -> Result<Vec<RungResult>,
             }
         }
         let nl = neighbours::cell_list(&mut grid, &ps.x, &ps.h, ps.n, 2.0);
-        crate::sph::rates::<2, Cartesian, CubicSpline>(
+        crate::physics::rates::<2, Cartesian, CubicSpline>(
             ps,
             &nl,
             &mats,
             &diss,
-            crate::sph::Correction::VelocityGradient,
+            crate::physics::Correction::VelocityGradient,
             &mut rates,
         );
         let adv = if step == 0 { 0.5 * dt } else { dt };

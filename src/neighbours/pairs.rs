@@ -1,0 +1,67 @@
+//! The one pair iterator of every pair loop (summation density, the rate and force passes,
+//! contact): the in-range test that skips a Verlet list's skin candidates, and the pair's
+//! geometry r, h_bar and grad W, written once.
+
+use super::{within, NeighbourList};
+use crate::geometry::V;
+use crate::kernel::Kernel;
+use crate::particles::Particles;
+
+/// One in-range pair (i, j) of a neighbour row.
+#[derive(Clone, Copy, Debug)]
+pub struct Pair<const D: usize> {
+    pub j: usize,
+    /// x_i - x_j
+    pub xij: V<D>,
+    /// |x_ij|^2
+    pub r2: f64,
+}
+
+impl<const D: usize> Pair<D> {
+    /// |x_ij|
+    #[inline(always)]
+    pub fn r(&self) -> f64 {
+        self.r2.sqrt()
+    }
+}
+
+/// The pair's kernel geometry (r > 0): r, h_bar = (h_i + h_j)/2, dW/dr and grad W = x_ij dW/dr / r.
+#[derive(Clone, Copy, Debug)]
+pub struct PairGeom<const D: usize> {
+    pub r: f64,
+    pub hbar: f64,
+    pub dw: f64,
+    pub g: V<D>,
+}
+
+impl<const D: usize> PairGeom<D> {
+    #[inline(always)]
+    pub fn new<K: Kernel>(pair: &Pair<D>, hi: f64, hj: f64) -> Self {
+        let r = pair.r();
+        let hbar = 0.5 * (hi + hj);
+        let dw = K::dw::<D>(r, hbar);
+        PairGeom {
+            r,
+            hbar,
+            dw,
+            g: pair.xij * (dw / r),
+        }
+    }
+}
+
+/// The neighbours of particle i in `nl` within the kernel support (h_i + h_j)/2, in row order.
+#[inline(always)]
+pub fn in_range<'a, const D: usize, K: Kernel>(
+    ps: &'a Particles<D>,
+    nl: &'a NeighbourList,
+    i: usize,
+) -> impl Iterator<Item = Pair<D>> + 'a {
+    let (xi, hi) = (ps.x[i], ps.h[i]);
+    nl.of(i).iter().filter_map(move |&j| {
+        let j = j as usize;
+        let xij = xi - ps.x[j];
+        let r2 = xij.norm2();
+        // a Verlet list holds skin candidates: only the pairs in range count
+        within(K::SUPPORT, hi, ps.h[j], r2).then_some(Pair { j, xij, r2 })
+    })
+}

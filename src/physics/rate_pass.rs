@@ -1,0 +1,168 @@
+//! The rate pass: continuity, the velocity gradient (with its correction), the Jaumann stress
+//! rate, the viscosity switch, XSPH and the consistent artificial stress's share, in one gather
+//! over the in-range pairs.
+
+use super::artificial_stress::{ArtificialStressForm, ShareMoments};
+use super::correction::{invert_block, Correction};
+use super::{stress_rate, xsph, Dissipation};
+use crate::geometry::{Geometry, Sym3, T3, V};
+use crate::kernel::Kernel;
+use crate::material::Material;
+use crate::neighbours::pairs::{self, PairGeom};
+use crate::neighbours::NeighbourList;
+use crate::particles::Particles;
+use rayon::prelude::*;
+
+/// Output of the rate pass for one particle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Rates<const D: usize> {
+    pub drho: f64,
+    pub ds: Sym3,
+    pub divv: f64,
+    /// the viscosity switch factor of the particle (1 without a switch)
+    pub visc_f: f64,
+    pub xsph: V<D>,
+    /// axisymmetry: the discrete inverse radius of the pair sums (0 in Cartesian geometries)
+    pub inv_r: f64,
+    /// the gradient correction C = M^-T (corrected grad W = C grad W); identity when off
+    pub corr: T3,
+    /// neighbours in range (support hbar), for output and the neighbour-count check
+    pub neighbours: u32,
+    /// the consistent artificial stress: the share tensor A of the weight f^n in the
+    /// neighbourhood's second moment, sum_j V_j (f^n - x_ij.A.x_ij/r^2) x_ij (x) x_ij |W'|/r = 0
+    /// (A = phi I on a square lattice; zero otherwise)
+    pub as_share: T3,
+}
+
+/// Rate pass: continuity, velocity gradient, strain and rotation rates, Jaumann stress rate.
+/// physics.md section 3: d rho_i/dt = sum_j m_j v_ij . grad W_ij;
+/// edot, Omega from sum_j (m_j/rho_j) v_ji (x) grad W_ij;
+/// dS/dt = 2G (edot - tr(edot)/3 I) + S Omega^T + Omega S.
+/// In axisymmetry (section 8) the sums use the planar areas A_j = m_j/eta_j of the ring masses
+/// (eta = 2 pi r rho), edot_thetatheta = v_r/r and d rho_i/dt = -rho_i tr L (hoop rate
+/// included): the mirrored ghosts of the axis continue the velocity linearly, so L is exact
+/// for linear fields next to the axis too (a continuity sum over the ring masses, whose
+/// mirrored values 2 pi |r| are not a linear continuation, over-compressed the first column).
+pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
+    ps: &Particles<D>,
+    nl: &NeighbourList,
+    mats: &[Material],
+    diss: &Dissipation,
+    correct: Correction,
+    out: &mut Vec<Rates<D>>,
+) {
+    let (xsph_eps, switch) = (diss.xsph, diss.viscosity.switch);
+    let share_of = diss
+        .art_stress
+        .filter(|a| a.form == ArtificialStressForm::Consistent);
+    out.resize(ps.n, Rates::default());
+    out.par_iter_mut()
+        .with_min_len(256)
+        .enumerate()
+        .for_each(|(i, o)| {
+            let xi = ps.x[i];
+            let vi = ps.v[i];
+            let hi = ps.h[i];
+            let rhoi = ps.rho[i];
+            // axisymmetry: sum_j A_j |r_j| dW/dr (the discrete d r/d r of the ring volumes)
+            let mut kappa_sum = 0.0;
+            let mut count = 0u32;
+            let mut drho = 0.0;
+            let mut l = T3::ZERO;
+            let mut mm = T3::ZERO;
+            let mut xs = V::<D>::ZERO;
+            let mut share = ShareMoments::default();
+            for p in pairs::in_range::<D, K>(ps, nl, i) {
+                count += 1;
+                if p.r2 <= 0.0 {
+                    continue;
+                }
+                let (j, xij) = (p.j, p.xij);
+                let PairGeom { r, hbar, g, .. } = PairGeom::new::<K>(&p, hi, ps.h[j]);
+                let vij = vi - ps.v[j];
+                let mj = ps.m[j] / G::volume_weight(&ps.x[j]);
+                let vol = mj / ps.rho[j];
+                if G::AXISYMMETRIC {
+                    // planar areas A_j = m_j/eta_j: -tr L of the same sums as L
+                    drho += vol * vij.dot(g);
+                    kappa_sum += vol * ps.x[j][0].abs() * g[0];
+                } else {
+                    drho += ps.m[j] * vij.dot(g);
+                }
+                // L^ab = sum vol_j v_ji^a d_b W
+                for a in 0..D {
+                    for b in 0..D {
+                        l.0[a][b] -= vol * vij[a] * g[b];
+                        mm.0[a][b] -= vol * xij[a] * g[b];
+                    }
+                }
+                if let Some(ast) = &share_of {
+                    let dpij = 0.5 * (ps.dp[i] + ps.dp[j]);
+                    share.add::<D, K>(ast, vol, xij, g, p.r2, r, dpij, hbar);
+                }
+                if xsph_eps > 0.0 {
+                    let rhobar = 0.5 * (rhoi + ps.rho[j]);
+                    xs -= xsph::pair_term::<D, K>(vij, mj, rhobar, r, hbar);
+                }
+            }
+            let as_share = if share_of.is_some() {
+                share.solve::<D>()
+            } else {
+                T3::ZERO
+            };
+            let mut corr = T3::IDENTITY;
+            if correct != Correction::Off {
+                // Randles & Libersky (1996) / Bonet & Lok (1999) gradient correction:
+                // L = L_raw M^-1 with M = sum_j V_j x_ji (x) grad W_ij, exact for linear fields
+                if let Some(minv) = invert_block::<D>(&mm) {
+                    for a in 0..D {
+                        for b in 0..D {
+                            corr.0[a][b] = minv.0[b][a];
+                        }
+                    }
+                    let mut lc = T3::ZERO;
+                    for a in 0..D {
+                        for b in 0..D {
+                            lc.0[a][b] = (0..D).map(|c| l.0[a][c] * minv.0[c][b]).sum();
+                        }
+                    }
+                    l = lc;
+                }
+            }
+            let hoop = G::hoop_rate(&xi, &vi, hi);
+            let drho = if G::AXISYMMETRIC {
+                // d rho/dt = -rho tr L, hoop rate included
+                rhoi * drho - rhoi * hoop
+            } else {
+                drho
+            };
+            l.0[2][2] += hoop;
+            let edot = l.sym();
+            let omega = l.skew();
+            let mat = &mats[ps.mat[i] as usize];
+            let ds = if mat.strength.has_deviatoric() {
+                stress_rate::jaumann(&edot, &omega, &ps.s[i], mat.shear_modulus)
+            } else {
+                Sym3::ZERO
+            };
+            *o = Rates {
+                drho,
+                ds,
+                divv: l.trace(),
+                visc_f: switch.factor(&l, ps.c[i], hi),
+                inv_r: if G::AXISYMMETRIC {
+                    // the inverse radius for which a uniform stress is in equilibrium with the
+                    // pair sums of `forces`: (1/r) sum_j A_j |r_j| dW/dr (1.011/r on a regular
+                    // lattice away from the axis), kept within [0, 2/r]
+                    (kappa_sum / G::regularised_radius(&xi, hi))
+                        .clamp(0.0, 2.0 * G::inv_radius(&xi, hi))
+                } else {
+                    0.0
+                },
+                xsph: xs * xsph_eps,
+                corr,
+                neighbours: count,
+                as_share,
+            };
+        });
+}
