@@ -6,6 +6,11 @@
 //! evaluates the rates there, then advances u_{n+1/2} = u_{n-1/2} + dt du_n and
 //! x_{n+1} = x_n + dt v_{n+1/2}. The first step starts from step 0 with a half step.
 
+use crate::geometry::{Sym3, V};
+use crate::material::{constitutive, MaterialParams};
+use crate::particles::{heap_bytes, Particles};
+use rayon::prelude::*;
+
 /// Time-step limits.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepLimits {
@@ -38,6 +43,165 @@ pub fn particle_dt(lim: &StepLimits, h: f64, c: f64, speed: f64, acc: f64, visc_
         f64::INFINITY
     };
     cfl.min(force)
+}
+
+/// The half-step values v, rho, e and S (at n - 1/2) kept through a step.
+#[derive(Clone, Debug, Default)]
+pub struct HalfStep<const D: usize> {
+    pub v: Vec<V<D>>,
+    pub rho: Vec<f64>,
+    pub e: Vec<f64>,
+    pub s: Vec<Sym3>,
+}
+
+impl<const D: usize> HalfStep<D> {
+    pub fn heap_bytes(&self) -> usize {
+        heap_bytes(&self.v) + heap_bytes(&self.rho) + heap_bytes(&self.e) + heap_bytes(&self.s)
+    }
+}
+
+/// Predict the half-step values of the owned particles to step n with the previous rates,
+/// u_n = u_{n-1/2} + dt/2 du (`hdt` = dt/2), keeping u_{n-1/2} in `half`. Fixed particles keep
+/// their velocity; with summation density rho is not integrated.
+pub fn predict<const D: usize>(
+    ps: &mut Particles<D>,
+    half: &mut HalfStep<D>,
+    hdt: f64,
+    continuity: bool,
+) {
+    let n = ps.n;
+    half.v.clear();
+    half.v.extend_from_slice(&ps.v[..n]);
+    half.rho.clear();
+    half.rho.extend_from_slice(&ps.rho[..n]);
+    half.e.clear();
+    half.e.extend_from_slice(&ps.e[..n]);
+    half.s.clear();
+    half.s.extend_from_slice(&ps.s[..n]);
+    let (fixed, acc, drho, de, ds, flow) = (&ps.fixed, &ps.a, &ps.drho, &ps.de, &ps.ds, &ps.flow);
+    (
+        ps.v[..n].par_iter_mut(),
+        ps.e[..n].par_iter_mut(),
+        ps.rho[..n].par_iter_mut(),
+        ps.s[..n].par_iter_mut(),
+    )
+        .into_par_iter()
+        .with_min_len(1024)
+        .enumerate()
+        .for_each(|(i, (v, e, rho, s))| {
+            if !fixed[i] {
+                *v += acc[i] * hdt;
+            }
+            *e += de[i] * hdt;
+            if continuity {
+                *rho += drho[i] * hdt;
+            }
+            *s = s.add(&ds[i].scale(hdt));
+            *s = constitutive::clamp_to_yield(*s, flow[i]);
+        });
+}
+
+/// How `correct` advances.
+#[derive(Clone, Copy, Debug)]
+pub struct Correct {
+    /// the step dt
+    pub dt: f64,
+    /// the first step: from step 0 by half a step, with no half-step values
+    pub first: bool,
+    /// density from summation (not integrated)
+    pub summation: bool,
+    /// h = h0 (rho0/rho)^(1/d)
+    pub smoothing_density: bool,
+}
+
+/// Advance the owned particles' v, rho, e and S to n + 1/2 with the rates at step n
+/// (u_{n+1/2} = u_{n-1/2} + dt du_n; the first step u_{1/2} = u_0 + dt/2 du_0), then the
+/// constitutive update of each particle and its smoothing length. Per particle, no shared
+/// writes: the same bits whatever the thread count.
+pub fn correct<const D: usize>(
+    ps: &mut Particles<D>,
+    half: &HalfStep<D>,
+    params: &[MaterialParams],
+    c: Correct,
+) {
+    let n = ps.n;
+    let first = c.first;
+    let (adv_dt, base_v, base_rho, base_e, base_s): (f64, &[V<D>], &[f64], &[f64], &[Sym3]) =
+        if first {
+            (0.5 * c.dt, &[], &[], &[], &[])
+        } else {
+            (c.dt, &half.v, &half.rho, &half.e, &half.s)
+        };
+    let (summation, smoothing_density) = (c.summation, c.smoothing_density);
+    let (fixed, acc, drho, de, ds, mat) = (&ps.fixed, &ps.a, &ps.drho, &ps.de, &ps.ds, &ps.mat);
+    let (e_ref, h0, rho_ref) = (&ps.e0, &ps.h0, &ps.rho0);
+    (
+        ps.v[..n].par_iter_mut(),
+        ps.rho[..n].par_iter_mut(),
+        ps.e[..n].par_iter_mut(),
+        ps.s[..n].par_iter_mut(),
+        ps.eps_p[..n].par_iter_mut(),
+        ps.eps_p_rate[..n].par_iter_mut(),
+        ps.flow[..n].par_iter_mut(),
+        ps.temp[..n].par_iter_mut(),
+        ps.h[..n].par_iter_mut(),
+    )
+        .into_par_iter()
+        .with_min_len(512)
+        .enumerate()
+        .for_each(|(i, (v, rho, e, s, eps_p, rate, flow, temp, h))| {
+            let (v0, rho0, e0, s0) = if first {
+                (*v, *rho, *e, *s)
+            } else {
+                (base_v[i], base_rho[i], base_e[i], base_s[i])
+            };
+            *v = if fixed[i] { v0 } else { v0 + acc[i] * adv_dt };
+            if !summation {
+                *rho = rho0 + drho[i] * adv_dt;
+            }
+            *e = e0 + de[i] * adv_dt;
+            let trial = s0.add(&ds[i].scale(adv_dt));
+            let mut pt = constitutive::Point {
+                s: *s,
+                eps_p: *eps_p,
+                rate: *rate,
+                flow: *flow,
+                temp: *temp,
+            };
+            constitutive::update_point(
+                &params[mat[i] as usize],
+                trial,
+                adv_dt,
+                *e,
+                e_ref[i],
+                *rho,
+                &mut pt,
+            );
+            (*s, *eps_p, *rate, *flow, *temp) = (pt.s, pt.eps_p, pt.rate, pt.flow, pt.temp);
+            if smoothing_density && *rho > 0.0 {
+                *h = h0[i] * (rho_ref[i] / *rho).powf(1.0 / D as f64);
+            }
+        });
+}
+
+/// Move the owned particles, x_{n+1} = x_n + dt (v_{n+1/2} + XSPH), then let `constrain` act
+/// on each (a wall reflecting a particle that crossed it).
+pub fn drift<const D: usize>(
+    ps: &mut Particles<D>,
+    dt: f64,
+    constrain: impl Fn(&mut V<D>, &mut V<D>) + Sync,
+) {
+    let n = ps.n;
+    let xsph = &ps.xsph;
+    ps.x[..n]
+        .par_iter_mut()
+        .zip(ps.v[..n].par_iter_mut())
+        .with_min_len(1024)
+        .enumerate()
+        .for_each(|(i, (x, v))| {
+            *x += (*v + xsph[i]) * dt;
+            constrain(x, v);
+        });
 }
 
 #[cfg(test)]

@@ -8,9 +8,9 @@ use crate::checkpoint;
 use crate::contact::{self, ContactParams, ContactRates};
 use crate::geometry::{Geometry, Sym3, V};
 use crate::ghosts;
-use crate::integrate::{particle_dt, StepLimits};
+use crate::integrate::{self, particle_dt, HalfStep, StepLimits};
 use crate::kernel::Kernel;
-use crate::material::{Material, TemperatureModel};
+use crate::material::{Material, MaterialParams};
 use crate::neighbours::{self, CellGrid, NeighbourList, SearchKind};
 use crate::output::Frame;
 use crate::particles::{heap_bytes, Clock, Particles};
@@ -141,6 +141,8 @@ impl std::error::Error for Fault {}
 pub struct Solver<const D: usize, G: Geometry<D>, K: Kernel> {
     pub ps: Particles<D>,
     pub mats: Vec<Material>,
+    /// the materials' plain parameters, read by the hot loops
+    params: Vec<MaterialParams>,
     pub planes: Vec<Plane<D>>,
     pub settings: Settings,
     pub body_names: Vec<String>,
@@ -172,11 +174,8 @@ pub struct Solver<const D: usize, G: Geometry<D>, K: Kernel> {
     live: Vec<bool>,
     /// neighbour-list (and ghost) builds so far
     pub rebuilds: u64,
-    // leap-frog copies of the half-step values
-    pub(crate) v_half: Vec<V<D>>,
-    pub(crate) rho_half: Vec<f64>,
-    pub(crate) e_half: Vec<f64>,
-    pub(crate) s_half: Vec<Sym3>,
+    /// the leap-frog's half-step values
+    half: HalfStep<D>,
     _g: PhantomData<(G, K)>,
 }
 
@@ -212,9 +211,11 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             ps.p[k] = m.eos.pressure(m.rho0, p.rho, p.e);
             ps.c[k] = m.wave_speed2(p.rho, p.e).sqrt();
         }
+        let params = mats.iter().map(Material::params).collect();
         let mut s = Solver {
             ps,
             mats,
+            params,
             planes,
             settings,
             body_names,
@@ -239,10 +240,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             counts: Vec::new(),
             live: Vec::new(),
             rebuilds: 0,
-            v_half: Vec::new(),
-            rho_half: Vec::new(),
-            e_half: Vec::new(),
-            s_half: Vec::new(),
+            half: HalfStep::default(),
             _g: PhantomData,
         };
         s.sort_for_locality();
@@ -269,10 +267,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             + heap_bytes(&self.h_build)
             + heap_bytes(&self.counts)
             + heap_bytes(&self.live)
-            + heap_bytes(&self.v_half)
-            + heap_bytes(&self.rho_half)
-            + heap_bytes(&self.e_half)
-            + heap_bytes(&self.s_half)
+            + self.half.heap_bytes()
     }
 
     /// Reorder owned particles by grid cell so that neighbours sit close in memory.
@@ -290,7 +285,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
 
     /// Pressure, sound speed for owned particles from rho and e.
     fn update_eos(&mut self) {
-        let mats = &self.mats;
+        let mats = &self.params;
         let ps = &mut self.ps;
         let n = ps.n;
         ps.p[..n]
@@ -310,7 +305,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         let Some(ast) = self.settings.dissipation.art_stress else {
             return;
         };
-        let mats = &self.mats;
+        let mats = &self.params;
         let ps = &mut self.ps;
         let (p, s, rho, mat, x) = (&ps.p, &ps.s, &ps.rho, &ps.mat, &ps.x);
         ps.r.par_iter_mut()
@@ -393,7 +388,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         physics::rates::<D, G, K>(
             &self.ps,
             &self.nl,
-            &self.mats,
+            &self.params,
             &self.settings.dissipation,
             self.settings.gradient_correction,
             &mut self.rates,
@@ -580,44 +575,8 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         }
         if !first {
             // predict the half-step values to step n with the previous rates
-            let hdt = 0.5 * self.dt;
-            let ps = &mut self.ps;
-            self.v_half.clear();
-            self.v_half.extend_from_slice(&ps.v[..n]);
-            self.rho_half.clear();
-            self.rho_half.extend_from_slice(&ps.rho[..n]);
-            self.e_half.clear();
-            self.e_half.extend_from_slice(&ps.e[..n]);
-            self.s_half.clear();
-            self.s_half.extend_from_slice(&ps.s[..n]);
             let continuity = self.settings.density == DensityMode::Continuity;
-            let (fixed, acc, drho, de, ds, flow) =
-                (&ps.fixed, &ps.a, &ps.drho, &ps.de, &ps.ds, &ps.flow);
-            (
-                ps.v[..n].par_iter_mut(),
-                ps.e[..n].par_iter_mut(),
-                ps.rho[..n].par_iter_mut(),
-                ps.s[..n].par_iter_mut(),
-            )
-                .into_par_iter()
-                .with_min_len(1024)
-                .enumerate()
-                .for_each(|(i, (v, e, rho, s))| {
-                    if !fixed[i] {
-                        *v += acc[i] * hdt;
-                    }
-                    *e += de[i] * hdt;
-                    if continuity {
-                        *rho += drho[i] * hdt;
-                    }
-                    *s = s.add(&ds[i].scale(hdt));
-                    // the predicted stress stays on or inside the yield surface of the last
-                    // return (its plastic strain is booked by the return at the end of the step)
-                    let q = s.von_mises();
-                    if q > flow[i] {
-                        *s = s.scale(flow[i] / q);
-                    }
-                });
+            integrate::predict(&mut self.ps, &mut self.half, 0.5 * self.dt, continuity);
         }
         self.evaluate();
         let mut dt = self.compute_dt();
@@ -650,85 +609,21 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
                 .sum();
             self.contact_work += power * dt;
         }
-        let ps = &mut self.ps;
-        let (adv_dt, base_v, base_rho, base_e, base_s): (f64, &[V<D>], &[f64], &[f64], &[Sym3]) =
-            if first {
-                (0.5 * dt, &[], &[], &[], &[])
-            } else {
-                (dt, &self.v_half, &self.rho_half, &self.e_half, &self.s_half)
-            };
-        let summation = self.settings.density == DensityMode::Summation;
-        let smoothing = self.settings.smoothing;
-        let mats = &self.mats;
-        // per particle, no shared writes: the same bits whatever the thread count
-        let (fixed, acc, drho, de, ds, mat) = (&ps.fixed, &ps.a, &ps.drho, &ps.de, &ps.ds, &ps.mat);
-        let (e_ref, h0, rho_ref) = (&ps.e0, &ps.h0, &ps.rho0);
-        (
-            ps.v[..n].par_iter_mut(),
-            ps.rho[..n].par_iter_mut(),
-            ps.e[..n].par_iter_mut(),
-            ps.s[..n].par_iter_mut(),
-            ps.eps_p[..n].par_iter_mut(),
-            ps.eps_p_rate[..n].par_iter_mut(),
-            ps.flow[..n].par_iter_mut(),
-            ps.temp[..n].par_iter_mut(),
-            ps.h[..n].par_iter_mut(),
-        )
-            .into_par_iter()
-            .with_min_len(512)
-            .enumerate()
-            .for_each(|(i, (v, rho, e, s, eps_p, rate, flow, temp, h))| {
-                let (v0, rho0, e0, s0) = if first {
-                    (*v, *rho, *e, *s)
-                } else {
-                    (base_v[i], base_rho[i], base_e[i], base_s[i])
-                };
-                *v = if fixed[i] { v0 } else { v0 + acc[i] * adv_dt };
-                if !summation {
-                    *rho = rho0 + drho[i] * adv_dt;
-                }
-                *e = e0 + de[i] * adv_dt;
-                let trial = s0.add(&ds[i].scale(adv_dt));
-                let m = &mats[mat[i] as usize];
-                let ret = m
-                    .strength
-                    .return_map(trial, m.shear_modulus, adv_dt, *eps_p, *temp);
-                *s = ret.s;
-                *eps_p += ret.deps;
-                *rate = ret.deps / adv_dt;
-                *flow = ret.flow_stress;
-                *temp = match m.thermal.model {
-                    TemperatureModel::Energy => m.thermal.t_room + (*e - e_ref[i]) / m.thermal.cv,
-                    TemperatureModel::PlasticWork => {
-                        *temp
-                            + m.thermal.chi * ret.flow_stress.min(1e300) * ret.deps
-                                / (*rho * m.thermal.cv)
-                    }
-                };
-                if smoothing == Smoothing::Density && *rho > 0.0 {
-                    *h = h0[i] * (rho_ref[i] / *rho).powf(1.0 / D as f64);
-                }
-            });
-        let (planes, xsph) = (&self.planes, &ps.xsph);
-        ps.x[..n]
-            .par_iter_mut()
-            .zip(ps.v[..n].par_iter_mut())
-            .with_min_len(1024)
-            .enumerate()
-            .for_each(|(i, (x, v))| {
-                *x += (*v + xsph[i]) * dt;
-                // a particle that crossed a mirror plane is reflected back (its image would
-                // coincide with it and the pair force vanish there: grad W is zero at r = 0)
-                for pl in planes {
-                    if pl.makes_ghosts() && pl.distance(x) < 0.0 {
-                        *x = pl.mirror_point(x);
-                        let vn = v.dot(pl.normal);
-                        if vn < 0.0 {
-                            *v -= pl.normal * (2.0 * vn);
-                        }
-                    }
-                }
-            });
+        integrate::correct(
+            &mut self.ps,
+            &self.half,
+            &self.params,
+            integrate::Correct {
+                dt,
+                first,
+                summation: self.settings.density == DensityMode::Summation,
+                smoothing_density: self.settings.smoothing == Smoothing::Density,
+            },
+        );
+        let planes = &self.planes;
+        integrate::drift(&mut self.ps, dt, |x, v| {
+            boundary::reflect_crossings(planes, x, v)
+        });
         self.time += dt;
         self.step += 1;
         self.check()

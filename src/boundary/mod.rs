@@ -124,6 +124,22 @@ impl<const D: usize> ImageSource<D> for Plane<D> {
     }
 }
 
+/// A particle that crossed a mirror plane is reflected back, its velocity into the plane
+/// reversed (its image would coincide with it and the pair force vanish there: grad W is zero at
+/// r = 0).
+#[inline]
+pub fn reflect_crossings<const D: usize>(planes: &[Plane<D>], x: &mut V<D>, v: &mut V<D>) {
+    for pl in planes {
+        if pl.makes_ghosts() && pl.distance(x) < 0.0 {
+            *x = pl.mirror_point(x);
+            let vn = v.dot(pl.normal);
+            if vn < 0.0 {
+                *v -= pl.normal * (2.0 * vn);
+            }
+        }
+    }
+}
+
 /// Monaghan (1994) repulsive acceleration on particle at `x` from a type I wall.
 #[inline]
 pub fn repulsion_accel<const D: usize>(pl: &Plane<D>, x: &V<D>) -> V<D> {

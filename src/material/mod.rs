@@ -1,12 +1,15 @@
 //! Materials: equation of state, elastic constants, strength and thermal data, and the
 //! built-in library where every number carries its source.
 
+pub mod constitutive;
 pub mod eos;
 pub mod library;
+pub mod params;
 pub mod strength;
 pub mod thermal;
 
 pub use eos::Eos;
+pub use params::MaterialParams;
 pub use strength::{ReturnMap, Strength};
 pub use thermal::{TemperatureModel, Thermal};
 
@@ -53,7 +56,6 @@ impl Material {
     /// Longitudinal (P-wave) speed squared for the time step: c^2 = c_bulk^2 + 4G/(3 rho).
     #[inline]
     pub fn wave_speed2(&self, rho: f64, e: f64) -> f64 {
-        let cb2 = self.eos.sound_speed2(self.rho0, rho, e);
-        cb2 + 4.0 * self.shear_modulus / (3.0 * rho)
+        self.params().wave_speed2(rho, e)
     }
 }

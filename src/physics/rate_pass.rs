@@ -7,7 +7,7 @@ use super::correction::{invert_block, Correction};
 use super::{stress_rate, xsph, Dissipation};
 use crate::geometry::{Geometry, Sym3, T3, V};
 use crate::kernel::Kernel;
-use crate::material::Material;
+use crate::material::MaterialParams;
 use crate::neighbours::pairs::{self, PairGeom};
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
@@ -46,7 +46,7 @@ pub struct Rates<const D: usize> {
 pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
     ps: &Particles<D>,
     nl: &NeighbourList,
-    mats: &[Material],
+    mats: &[MaterialParams],
     diss: &Dissipation,
     correct: Correction,
     out: &mut Vec<Rates<D>>,

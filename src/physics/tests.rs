@@ -42,6 +42,19 @@ fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
     force_pass::forces::<D, G, K>(ps, nl, rates, diss, &payload, pre, out);
 }
 
+/// The rate pass with the materials' plain parameters.
+fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
+    ps: &Particles<D>,
+    nl: &NeighbourList,
+    mats: &[Material],
+    diss: &Dissipation,
+    correct: Correction,
+    out: &mut Vec<Rates<D>>,
+) {
+    let params: Vec<_> = mats.iter().map(Material::params).collect();
+    rate_pass::rates::<D, G, K>(ps, nl, &params, diss, correct, out);
+}
+
 /// Four particles within each other's reach, not on a lattice.
 const CLOUD4: [[f64; 2]; 4] = [
     [0.0, 0.0],

@@ -413,7 +413,7 @@ fn jaumann_rotation(quick: bool, _out: Option<&Path>) -> Result<Vec<RungResult>,
     let mut rates = Vec::new();
     let mut ds_prev: Vec<Sym3> = vec![Sym3::ZERO; ps.n];
     let mut at_eighth = Sym3::ZERO;
-    let mats = sim.mats.clone();
+    let mats: Vec<_> = sim.mats.iter().map(|m| m.params()).collect();
     // the rate pass alone: no XSPH, no artificial stress, no viscosity switch
     let diss = crate::physics::Dissipation {
         viscosity: Default::default(),

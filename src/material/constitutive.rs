@@ -1,0 +1,150 @@
+//! The constitutive update of one particle, outside the time integrator: the return map of its
+//! strength model, the plastic strain and its rate, the flow stress and the temperature (the
+//! per-particle pass between the pair passes, as LAMMPS SMD's AssembleStressTensor). Damage and
+//! melt enter here.
+
+use super::{MaterialParams, TemperatureModel};
+use crate::geometry::Sym3;
+
+/// The constitutive state of a particle that the update changes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Point {
+    /// deviatoric stress
+    pub s: Sym3,
+    /// equivalent plastic strain
+    pub eps_p: f64,
+    /// plastic strain rate of the last step (1/s)
+    pub rate: f64,
+    /// von Mises flow stress of the last return
+    pub flow: f64,
+    /// temperature (K)
+    pub temp: f64,
+}
+
+/// End of a step of length `dt`: return the trial stress to the yield surface and book the
+/// plastic strain, its rate and the temperature. `e` and `rho` are the particle's new specific
+/// energy and density, `e_ref` its initial specific energy.
+#[inline]
+pub fn update_point(
+    m: &MaterialParams,
+    trial: Sym3,
+    dt: f64,
+    e: f64,
+    e_ref: f64,
+    rho: f64,
+    pt: &mut Point,
+) {
+    let ret = m
+        .strength
+        .return_map(trial, m.shear_modulus, dt, pt.eps_p, pt.temp);
+    pt.s = ret.s;
+    pt.eps_p += ret.deps;
+    pt.rate = ret.deps / dt;
+    pt.flow = ret.flow_stress;
+    pt.temp = match m.thermal.model {
+        // T = T_room + (e - e0)/cv
+        TemperatureModel::Energy => m.thermal.t_room + (e - e_ref) / m.thermal.cv,
+        // dT = chi sigma_y d eps_p/(rho cv) (Taylor & Quinney 1934)
+        TemperatureModel::PlasticWork => {
+            pt.temp + m.thermal.chi * ret.flow_stress.min(1e300) * ret.deps / (rho * m.thermal.cv)
+        }
+    };
+}
+
+/// The predicted stress kept on or inside the yield surface of the last return (its plastic
+/// strain is booked by the return at the end of the step).
+#[inline]
+pub fn clamp_to_yield(s: Sym3, flow: f64) -> Sym3 {
+    let q = s.von_mises();
+    if q > flow {
+        s.scale(flow / q)
+    } else {
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::{Strength, Thermal};
+
+    fn steel(strength: Strength, model: TemperatureModel) -> MaterialParams {
+        MaterialParams {
+            rho0: 7850.0,
+            eos: crate::material::Eos::Linear { c0: 4500.0 },
+            shear_modulus: 80e9,
+            strength,
+            thermal: Thermal {
+                cv: 450.0,
+                t_room: 293.0,
+                chi: 0.9,
+                model,
+            },
+        }
+    }
+
+    /// Elastic-perfectly plastic, y0 = 300 MPa: a pure shear trial S_xy = 400 MPa (von Mises
+    /// sqrt(3) 400 = 692.8 MPa) returns radially to 300 MPa, with d eps_p = (q - y0)/(3G) and the
+    /// plastic-work temperature rise chi y0 d eps_p/(rho cv).
+    #[test]
+    fn perfectly_plastic_return_by_hand() {
+        let m = steel(
+            Strength::ElasticPlastic { y0: 300e6 },
+            TemperatureModel::PlasticWork,
+        );
+        let trial = Sym3([0.0, 0.0, 0.0, 400e6, 0.0, 0.0]);
+        let q = trial.von_mises();
+        assert!((q - 3f64.sqrt() * 400e6).abs() < 1.0);
+        let mut pt = Point {
+            s: Sym3::ZERO,
+            eps_p: 0.1,
+            rate: 0.0,
+            flow: 300e6,
+            temp: 300.0,
+        };
+        update_point(&m, trial, 1e-8, 0.0, 0.0, 7850.0, &mut pt);
+        assert!(
+            (pt.s.von_mises() - 300e6).abs() < 1e-3,
+            "{}",
+            pt.s.von_mises()
+        );
+        let deps = (q - 300e6) / (3.0 * 80e9);
+        assert!((pt.eps_p - 0.1 - deps).abs() < 1e-12, "{}", pt.eps_p);
+        assert!((pt.rate - deps / 1e-8).abs() < 1e-3 * pt.rate);
+        let dt = 0.9 * 300e6 * deps / (7850.0 * 450.0);
+        assert!((pt.temp - 300.0 - dt).abs() < 1e-9, "{} {dt}", pt.temp);
+    }
+
+    /// The energy temperature model: T = T_room + (e - e0)/cv, whatever the stress.
+    #[test]
+    fn energy_temperature_by_hand() {
+        let m = steel(Strength::Hydro, TemperatureModel::Energy);
+        let mut pt = Point {
+            s: Sym3::ZERO,
+            eps_p: 0.0,
+            rate: 0.0,
+            flow: 0.0,
+            temp: 0.0,
+        };
+        update_point(
+            &m,
+            Sym3([1e6, 0.0, 0.0, 0.0, 0.0, 0.0]),
+            1e-8,
+            4.5e5,
+            0.0,
+            7850.0,
+            &mut pt,
+        );
+        assert_eq!(pt.s, Sym3::ZERO);
+        assert!((pt.temp - 1293.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn clamp_to_yield_scales_onto_the_surface() {
+        let s = Sym3([2e8, -1e8, -1e8, 0.0, 0.0, 0.0]);
+        let q = s.von_mises();
+        let c = clamp_to_yield(s, 0.5 * q);
+        assert!((c.von_mises() - 0.5 * q).abs() < 1e-6);
+        assert_eq!(clamp_to_yield(s, 2.0 * q), s);
+    }
+}
