@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, OnceLock};
 
 pub const MAGIC: &[u8; 8] = b"STRIKECK";
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 const HEADER: usize = 8 + 4 + 8 + 8;
 
 pub use crate::codec::fnv1a64;
@@ -96,6 +96,9 @@ pub fn encode_state<const D: usize>(
     e.f64(clock.dt);
     e.f64(clock.wall_work);
     e.f64(clock.contact_work);
+    e.f64(clock.dt_ref);
+    e.f64(clock.balance0);
+    e.f64(clock.energy_scale);
     ps.encode_owned(&mut e);
     counts.iter().for_each(|&x| e.u32(x));
     e.0
@@ -151,6 +154,9 @@ pub fn decode_state<const D: usize>(
         dt: d.f64()?,
         wall_work: d.f64()?,
         contact_work: d.f64()?,
+        dt_ref: d.f64()?,
+        balance0: d.f64()?,
+        energy_scale: d.f64()?,
     };
     let ps = Particles::<D>::decode_owned(&mut d, n)?;
     let counts = (0..n).map(|_| d.u32()).collect::<Result<Vec<_>, _>>()?;
@@ -340,8 +346,8 @@ mod tests {
         }
         assert!(sections(&f[..f.len() - 1]).is_err());
         let mut v2 = f.clone();
-        v2[8] = 3;
-        assert!(sections(&v2).unwrap_err().contains("version 3"));
+        v2[8] = 2;
+        assert!(sections(&v2).unwrap_err().contains("version 2"));
         assert!(sections(b"STRIKEC").unwrap_err().contains("magic"));
     }
 

@@ -36,14 +36,15 @@ pub trait ImageSource<const D: usize>: ImageTransform<D> {
 /// another plane may move onto the material side before the next rebuild). `refresh` then
 /// keeps, step by step, only the ghosts that `make` would make. With skin 0 the images are
 /// exactly those within support hmax.
+/// `hmax` is the largest smoothing length of the owned particles (of every process).
 pub fn make<const D: usize, S: ImageSource<D>>(
     ps: &mut Particles<D>,
     sources: &[S],
     support: f64,
+    hmax: f64,
     skin: f64,
 ) {
     ps.truncate_ghosts();
-    let hmax = ps.h.iter().cloned().fold(0.0, f64::max);
     let reach = support * hmax * (1.0 + skin);
     let behind = -(support * hmax * skin);
     for (k, src) in sources.iter().enumerate() {
@@ -69,6 +70,7 @@ pub fn refresh<const D: usize, S: ImageSource<D>>(
     ps: &mut Particles<D>,
     sources: &[S],
     support: f64,
+    hmax: f64,
     live: &mut Vec<bool>,
 ) -> usize {
     let n = ps.n;
@@ -76,7 +78,6 @@ pub fn refresh<const D: usize, S: ImageSource<D>>(
     if ps.n_ghosts() == 0 {
         return 0;
     }
-    let hmax = ps.h[..n].iter().cloned().fold(0.0, f64::max);
     let reach = support * hmax;
     live.resize(ps.n_ghosts(), false);
     let mut used = 0;

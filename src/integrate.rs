@@ -32,6 +32,80 @@ impl Default for StepLimits {
     }
 }
 
+/// Which criterion set a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limit {
+    /// C_cfl h/(c + |v| + viscous speed)
+    Courant,
+    /// 0.25 sqrt(h/|a|)
+    Force,
+    /// the contact repulsion's spring, 2 C_cfl/sqrt(k)
+    Contact,
+    /// the scenario's dt_max
+    DtMax,
+}
+
+impl Limit {
+    pub fn describe(self) -> &'static str {
+        match self {
+            Limit::Courant => "Courant limit",
+            Limit::Force => "force limit",
+            Limit::Contact => "contact stiffness limit",
+            Limit::DtMax => "dt_max",
+        }
+    }
+}
+
+/// The step a state allows, the criterion and the (local) particle that set it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vote {
+    pub dt: f64,
+    pub limit: Limit,
+    pub particle: usize,
+}
+
+impl Vote {
+    /// No vote: an infinite step.
+    pub const NONE: Vote = Vote {
+        dt: f64::INFINITY,
+        limit: Limit::DtMax,
+        particle: usize::MAX,
+    };
+    /// The smaller step; of equal steps the lower particle index (the same in any order). A NaN
+    /// step never wins, as in `f64::min`.
+    #[inline]
+    pub fn min(self, o: Vote) -> Vote {
+        if o.dt < self.dt || (o.dt == self.dt && o.particle < self.particle) {
+            o
+        } else {
+            self
+        }
+    }
+}
+
+/// `particle_dt` and which of its two criteria set it.
+#[inline]
+pub fn particle_vote(
+    lim: &StepLimits,
+    h: f64,
+    c: f64,
+    speed: f64,
+    acc: f64,
+    visc_speed: f64,
+) -> (f64, Limit) {
+    let cfl = lim.cfl * h / (c + speed + visc_speed);
+    let force = if acc > 0.0 {
+        0.25 * (h / acc).sqrt()
+    } else {
+        f64::INFINITY
+    };
+    if force < cfl {
+        (force, Limit::Force)
+    } else {
+        (cfl.min(force), Limit::Courant)
+    }
+}
+
 /// The step one particle allows: CFL h/(c + |v|) (with the Monaghan 1992 viscous term
 /// 0.6 (alpha c + beta mu_max)), and the force criterion 0.25 sqrt(h/|a|).
 #[inline]
@@ -216,5 +290,28 @@ mod tests {
         // a huge acceleration takes over: 0.25 sqrt(1e-3/1e12) = 7.9e-9
         let dt = particle_dt(&lim, 1e-3, 5000.0, 1000.0, 1e12, 0.0);
         assert!((dt - 0.25 * (1e-15f64).sqrt()).abs() < 1e-22);
+        assert_eq!(
+            particle_vote(&lim, 1e-3, 5000.0, 1000.0, 1e12, 0.0),
+            (dt, Limit::Force)
+        );
+        assert_eq!(
+            particle_vote(&lim, 1e-3, 5000.0, 1000.0, 0.0, 0.0).1,
+            Limit::Courant
+        );
+    }
+
+    /// The smaller step wins; a tie goes to the lower index; NaN never wins.
+    #[test]
+    fn votes_combine_in_any_order() {
+        let v = |dt, particle| Vote {
+            dt,
+            limit: Limit::Courant,
+            particle,
+        };
+        let (a, b, c, d) = (v(2.0, 0), v(1.0, 5), v(1.0, 3), v(f64::NAN, 1));
+        for order in [[a, b, c, d], [d, c, b, a], [b, d, a, c]] {
+            let w = order.iter().fold(Vote::NONE, |x, &y| x.min(y));
+            assert_eq!(w, c);
+        }
     }
 }

@@ -333,6 +333,11 @@ pub struct Clock {
     pub wall_work: f64,
     /// work done by the contact repulsion since the start
     pub contact_work: f64,
+    /// the references of the runaway checks: the first step's dt, the energy balance at t = 0
+    /// and the scale of the initial energies
+    pub dt_ref: f64,
+    pub balance0: f64,
+    pub energy_scale: f64,
 }
 
 /// Global figures of the state (history.csv).

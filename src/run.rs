@@ -162,6 +162,7 @@ pub fn settings(sc: &Scenario) -> Settings {
         bounds: None,
         // set with the particles (`contact_params`)
         contact: None,
+        runaway: s.runaway,
     }
 }
 

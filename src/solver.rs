@@ -6,9 +6,10 @@
 use crate::boundary::{self, Plane};
 use crate::checkpoint;
 use crate::contact::{self, ContactParams, ContactRates};
+use crate::exec::{self, Local, Reduce};
 use crate::geometry::{Geometry, Sym3, V};
 use crate::ghosts;
-use crate::integrate::{self, particle_dt, HalfStep, StepLimits};
+use crate::integrate::{self, particle_vote, HalfStep, Limit, StepLimits, Vote};
 use crate::kernel::Kernel;
 use crate::material::{Material, MaterialParams};
 use crate::neighbours::{self, CellGrid, NeighbourList, SearchKind};
@@ -58,6 +59,30 @@ pub struct Settings {
     /// it (0: rebuilt every step). The pair loops skip the pairs out of range, so the results
     /// are the same bit for bit.
     pub neighbour_skin: f64,
+    /// when a run that goes wrong without a NaN is stopped
+    pub runaway: Runaway,
+}
+
+/// Runaway detection: a run stops with a fault, rather than going on for good, when the energy
+/// balance (total minus wall work) moves by more than `energy_tolerance` of the initial energy,
+/// or when the time step falls below `dt_fraction` of the first step's (the scenario's
+/// `[solver.runaway]`).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Runaway {
+    pub energy_tolerance: f64,
+    pub dt_fraction: f64,
+}
+
+impl Default for Runaway {
+    fn default() -> Self {
+        Runaway {
+            // bounded swings of the leap-frog in a stiff contact reach 1.3 % in runs that end
+            // balanced to 2e-3 (tests/contact.rs), so 1 % would stop good runs
+            energy_tolerance: 0.05,
+            dt_fraction: 1e-3,
+        }
+    }
 }
 
 impl Default for Settings {
@@ -79,6 +104,7 @@ impl Default for Settings {
             bounds: None,
             contact: None,
             neighbour_skin: DEFAULT_SKIN,
+            runaway: Runaway::default(),
         }
     }
 }
@@ -151,6 +177,13 @@ pub struct Solver<const D: usize, G: Geometry<D>, K: Kernel> {
     pub dt: f64,
     pub wall_work: f64,
     pub contact_work: f64,
+    /// the references of the runaway checks: the first step's dt, the energy balance at t = 0
+    /// and the scale of the initial energies
+    dt_ref: f64,
+    balance0: f64,
+    energy_scale: f64,
+    /// global reductions (one process: the identity)
+    exec: Box<dyn Reduce>,
     grid: CellGrid<D>,
     nl: NeighbourList,
     /// pairs across bodies (contact on)
@@ -224,6 +257,10 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             dt: 0.0,
             wall_work: 0.0,
             contact_work: 0.0,
+            dt_ref: 0.0,
+            balance0: 0.0,
+            energy_scale: 0.0,
+            exec: Box::new(Local),
             grid: CellGrid::default(),
             nl: NeighbourList::default(),
             cross: NeighbourList::default(),
@@ -275,7 +312,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         // the particle indices change: the lists and ghosts are made again
         self.lists_valid = false;
         self.ps.truncate_ghosts();
-        let hmax = self.ps.h.iter().cloned().fold(0.0, f64::max);
+        let hmax = self.exec.max(exec::max_of(&self.ps.h));
         self.grid.build(&self.ps.x, K::SUPPORT * hmax);
         let keys = self.grid.cell_keys();
         let mut order: Vec<u32> = (0..self.ps.n as u32).collect();
@@ -341,7 +378,9 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
     fn rebuild_lists(&mut self) {
         let skin = self.settings.neighbour_skin.max(0.0);
         let support = K::SUPPORT * (1.0 + skin);
-        ghosts::make(&mut self.ps, &self.planes, K::SUPPORT, skin);
+        let n = self.ps.n;
+        let hmax = self.exec.max(exec::max_of(&self.ps.h[..n]));
+        ghosts::make(&mut self.ps, &self.planes, K::SUPPORT, hmax, skin);
         self.nl = match self.settings.search {
             SearchKind::CellList => {
                 neighbours::cell_list(&mut self.grid, &self.ps.x, &self.ps.h, self.ps.n, support)
@@ -363,7 +402,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             self.h_build.clear();
             self.h_build.extend_from_slice(&self.ps.h[..n]);
             self.planes_build.clone_from(&self.planes);
-            let hmin = self.ps.h[..n].iter().cloned().fold(f64::INFINITY, f64::min);
+            let hmin = self.exec.min(exec::min_of(&self.ps.h[..n]));
             // a hair inside half the skin, so that round-off at the list radius cannot matter
             self.move_limit = 0.5 * skin * K::SUPPORT * hmin * (1.0 - 1e-9);
         }
@@ -376,7 +415,13 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             self.rebuild_lists();
         }
         if self.settings.neighbour_skin > 0.0 {
-            ghosts::refresh(&mut self.ps, &self.planes, K::SUPPORT, &mut self.live);
+            let n = self.ps.n;
+            let hmax = if self.ps.n_ghosts() > 0 {
+                self.exec.max(exec::max_of(&self.ps.h[..n]))
+            } else {
+                0.0
+            };
+            ghosts::refresh(&mut self.ps, &self.planes, K::SUPPORT, hmax, &mut self.live);
         }
         if self.settings.density == DensityMode::Summation {
             let rho = physics::summation_density::<D, G, K>(&self.ps, &self.nl);
@@ -473,12 +518,12 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             });
     }
 
-    /// The time step the current state allows.
-    fn compute_dt(&self) -> f64 {
+    /// The time step the current state allows, the criterion and the particle that set it.
+    fn compute_dt(&self) -> Vote {
         let lim = &self.settings.limits;
         let visc = self.settings.dissipation.viscosity;
         let ps = &self.ps;
-        let dt = (0..ps.n)
+        let vote = (0..ps.n)
             .into_par_iter()
             .with_min_len(1024)
             .map(|i| {
@@ -487,17 +532,38 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
                     .get(i)
                     .map_or((0.0, 0.0), |c| (c.mu_max, c.stiffness));
                 let vs = 0.6 * (visc.alpha * ps.c[i] + visc.beta * self.forces[i].mu_max.max(mu));
-                let dt = particle_dt(lim, ps.h[i], ps.c[i], ps.v[i].norm(), ps.a[i].norm(), vs);
+                let (dt, limit) =
+                    particle_vote(lim, ps.h[i], ps.c[i], ps.v[i].norm(), ps.a[i].norm(), vs);
+                let mut v = Vote {
+                    dt,
+                    limit,
+                    particle: i,
+                };
                 // the contact repulsion is a spring of stiffness k per unit mass: the leap-frog
                 // is stable for dt < 2/sqrt(k); keep the Courant margin on it
                 if k > 0.0 {
-                    dt.min(2.0 * lim.cfl / k.sqrt())
-                } else {
-                    dt
+                    let dc = 2.0 * lim.cfl / k.sqrt();
+                    if dc < v.dt {
+                        v = Vote {
+                            dt: dc,
+                            limit: Limit::Contact,
+                            particle: i,
+                        };
+                    }
                 }
+                v
             })
-            .reduce(|| f64::INFINITY, f64::min);
-        dt.min(lim.dt_max)
+            .reduce(|| Vote::NONE, Vote::min);
+        let dt = self.exec.min(vote.dt);
+        if lim.dt_max < dt {
+            Vote {
+                dt: lim.dt_max,
+                limit: Limit::DtMax,
+                ..vote
+            }
+        } else {
+            Vote { dt, ..vote }
+        }
     }
 
     /// First particle with a bad state, if any.
@@ -573,18 +639,39 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         if self.step > 0 && self.step % self.settings.sort_every == 0 {
             self.sort_for_locality();
         }
-        if !first {
+        if first {
+            // the references of the runaway checks: the energies at t = 0
+            let g = self.globals();
+            self.balance0 = g.balance();
+            self.energy_scale = g.balance().abs().max(g.kinetic.abs() + g.internal.abs());
+        } else {
             // predict the half-step values to step n with the previous rates
             let continuity = self.settings.density == DensityMode::Continuity;
             integrate::predict(&mut self.ps, &mut self.half, 0.5 * self.dt, continuity);
         }
         self.evaluate();
-        let mut dt = self.compute_dt();
+        let vote = self.compute_dt();
+        let mut dt = vote.dt;
         if dt < self.settings.limits.dt_min || !(dt > 0.0) {
-            let i = (0..n)
-                .min_by(|&a, &b| self.ps.h[a].total_cmp(&self.ps.h[b]))
-                .unwrap_or(0);
-            return Err(self.fault(i, "time step", dt));
+            let i = vote.particle.min(n.saturating_sub(1));
+            let q = format!("time step (set by the {})", vote.limit.describe());
+            return Err(self.fault(i, &q, dt));
+        }
+        if first {
+            self.dt_ref = dt;
+        }
+        // a collapsing step is a runaway: stop rather than crawl on (the step of an output time
+        // or of the end is shorter on purpose and is not tested)
+        let floor = self.settings.runaway.dt_fraction * self.dt_ref;
+        if dt < floor {
+            let i = vote.particle.min(n.saturating_sub(1));
+            let q = format!(
+                "time step (set by the {}) below {:e} of the first step's {:e} s",
+                vote.limit.describe(),
+                self.settings.runaway.dt_fraction,
+                self.dt_ref
+            );
+            return Err(self.fault(i, &q, dt));
         }
         let remaining = t_end - self.time;
         if remaining < dt * (1.0 + 1e-9) && remaining > 0.0 {
@@ -592,22 +679,20 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         }
         self.dt = dt;
         // power of the walls, and of the supports holding fixed particles, at the evaluation state
-        let power: f64 = (0..n)
-            .map(|i| {
-                let a = if self.ps.fixed[i] {
-                    -self.ps.a[i]
-                } else {
-                    self.ps.a_wall[i]
-                };
-                self.ps.m[i] * a.dot(self.ps.v[i])
-            })
-            .sum();
-        self.wall_work += power * dt;
+        let power = exec::sum_ordered((0..n).map(|i| {
+            let a = if self.ps.fixed[i] {
+                -self.ps.a[i]
+            } else {
+                self.ps.a_wall[i]
+            };
+            self.ps.m[i] * a.dot(self.ps.v[i])
+        }));
+        self.wall_work += self.exec.sum(power) * dt;
         if !self.contact.is_empty() {
-            let power: f64 = (0..n)
-                .map(|i| self.ps.m[i] * self.contact[i].a_rep.dot(self.ps.v[i]))
-                .sum();
-            self.contact_work += power * dt;
+            let power = exec::sum_ordered(
+                (0..n).map(|i| self.ps.m[i] * self.contact[i].a_rep.dot(self.ps.v[i])),
+            );
+            self.contact_work += self.exec.sum(power) * dt;
         }
         integrate::correct(
             &mut self.ps,
@@ -626,7 +711,37 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         });
         self.time += dt;
         self.step += 1;
-        self.check()
+        self.check()?;
+        self.check_energy()
+    }
+
+    /// The energy balance (kinetic + internal - wall work, as history.csv has it) against its
+    /// initial value, on the scale of the initial energies (or of the wall work, when walls
+    /// drive the run).
+    fn check_energy(&mut self) -> Result<(), Fault> {
+        let g = self.globals();
+        let scale = self.energy_scale.max(g.wall_work.abs());
+        if scale <= 0.0 {
+            return Ok(());
+        }
+        let drift = (g.balance() - self.balance0) / scale;
+        let tol = self.settings.runaway.energy_tolerance;
+        if drift.abs() > tol || !drift.is_finite() {
+            // name the particle whose specific internal energy moved most
+            let ps = &self.ps;
+            let i = (0..ps.n)
+                .max_by(|&a, &b| {
+                    let (da, db) = ((ps.e[a] - ps.e0[a]).abs(), (ps.e[b] - ps.e0[b]).abs());
+                    da.total_cmp(&db).then(b.cmp(&a))
+                })
+                .unwrap_or(0);
+            let q = format!(
+                "energy balance (relative drift beyond the tolerance {tol:e}; specific internal energy here {:e} J/kg)",
+                ps.e[i]
+            );
+            return Err(self.fault(i, &q, drift));
+        }
+        Ok(())
     }
 
     /// Integer-step velocity estimate (the leap-frog stores the half step).
@@ -644,6 +759,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             contact_work: self.contact_work,
             ..Default::default()
         };
+        // sums in index order, then across processes
         for i in 0..self.ps.n {
             let v = self.v_now(i);
             let m = self.ps.m[i];
@@ -653,6 +769,11 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             for k in 0..3 {
                 g.momentum[k] += m * v3[k];
             }
+        }
+        g.kinetic = self.exec.sum(g.kinetic);
+        g.internal = self.exec.sum(g.internal);
+        for k in 0..3 {
+            g.momentum[k] = self.exec.sum(g.momentum[k]);
         }
         g
     }
@@ -800,6 +921,9 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Simulation for Solver<D, G, K> {
             dt: self.dt,
             wall_work: self.wall_work,
             contact_work: self.contact_work,
+            dt_ref: self.dt_ref,
+            balance0: self.balance0,
+            energy_scale: self.energy_scale,
         };
         let state = checkpoint::encode_state(G::NAME, K::NAME, &self.ps, &clock, &counts);
         checkpoint::wrap(&state, &[])
@@ -820,6 +944,9 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Simulation for Solver<D, G, K> {
         self.dt = clock.dt;
         self.wall_work = clock.wall_work;
         self.contact_work = clock.contact_work;
+        self.dt_ref = clock.dt_ref;
+        self.balance0 = clock.balance0;
+        self.energy_scale = clock.energy_scale;
         // the neighbour counts of the last search stand until the lists and ghosts are built
         // again at the next step
         self.nl = NeighbourList::default();

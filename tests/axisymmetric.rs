@@ -200,9 +200,14 @@ fn bar_front_speed(radius: f64, confined: bool) -> f64 {
         text.push_str(&format!(
             "[[wall]]\npoint = [{radius:e}, 0.0]\nnormal = [-1.0, 0.0]\n"
         ));
+        // a known defect: the mirror wall of the tube (a plane r = R off the axis) does not
+        // balance energy in (r, z); the balance drifts by -1.0 % at 1.6 us and -3.7 % at 6 us
+        // (the free bar: -1.3e-4), printed below. Recorded in docs/validation.md; the wave
+        // speed is what this test checks
     }
     let sc = scenario::parse(&text, Path::new("bar.toml")).unwrap();
     let mut sim = run::build(&sc).unwrap();
+    let b0 = sim.globals().balance();
     // front: scanning rows from the top, the first where the row's mass-weighted mean v_z
     // rises through -v0/2, interpolated between rows
     let z0: Vec<f64> = sim.frame().positions.iter().map(|p| p[1]).collect();
@@ -232,6 +237,11 @@ fn bar_front_speed(radius: f64, confined: bool) -> f64 {
     let z1 = front(&run_to(&mut *sim, t1));
     let z2 = front(&run_to(&mut *sim, t2));
     let c = (z2 - z1) / (t2 - t1);
+    let g = sim.globals();
+    eprintln!(
+        "energy balance drift {:e} at {t2:e} s",
+        (g.balance() - b0) / b0
+    );
     eprintln!("bar R = {radius:e} m, confined {confined}: front {z1:e} m at {t1:e} s, {z2:e} m at {t2:e} s: {c:.1} m/s");
     c
 }

@@ -100,9 +100,53 @@ fn particle_leaving_default_bounds() {
 
 #[test]
 fn density_blown_to_zero_by_huge_tension() {
-    // e = -1e9 J/kg: a Mie-Grueneisen tension of tens of GPa tears the block apart
-    let text = scenario("end_time = 2e-6", "blob", 2.5e-4, 3e-3, "energy = -1e9");
+    // e = -1e9 J/kg: a Mie-Grueneisen tension of tens of GPa tears the block apart (the
+    // energy check, which stops this run first, is off here)
+    let text = scenario(
+        "end_time = 2e-6\n[solver.runaway]\nenergy_tolerance = inf",
+        "blob",
+        2.5e-4,
+        3e-3,
+        "energy = -1e9",
+    );
     fails("density", &text, "blob", "density = -");
+}
+
+/// A runaway without a NaN: the torn block's energy balance moves by 5 % within 5 steps; the run
+/// stops there, naming the particle whose energy moved most.
+#[test]
+fn energy_runaway_stops_the_run() {
+    let text = scenario("end_time = 2e-6", "blob", 2.5e-4, 3e-3, "energy = -1e9");
+    let msg = fails(
+        "energy",
+        &text,
+        "blob",
+        "energy balance (relative drift beyond the tolerance 5e-2",
+    );
+    assert!(msg.contains("at step 5 "), "{msg}");
+}
+
+/// A collapsing time step: a plate impact at 2 km/s raises the sound speed in the shocked
+/// material, so its step falls below 0.95 of the first (the default fraction is 1e-3; a
+/// setting forces it here) and the run stops, naming the criterion and the particle.
+#[test]
+fn collapsing_time_step_stops_the_run() {
+    let text = format!(
+        "{}[[body]]\nname = \"flyer\"\nmaterial = \"aluminium\"\nspacing = 2.5e-4\nvelocity = [0.0, -2000.0]\nshape = {{ type = \"rectangle\", min = [0.0, 3.25e-3], max = [3e-3, 4.25e-3] }}\n",
+        scenario(
+            "end_time = 2e-6\n[solver.runaway]\ndt_fraction = 0.95",
+            "plate",
+            2.5e-4,
+            3e-3,
+            ""
+        )
+    );
+    fails(
+        "dt-collapse",
+        &text,
+        "flyer",
+        "below 9.5e-1 of the first step's",
+    );
 }
 
 #[test]
@@ -114,7 +158,12 @@ fn time_step_below_the_floor() {
         2e-3,
         "velocity = [1e13, 0.0]",
     );
-    fails("dt", &text, "bullet", "time step = ");
+    fails(
+        "dt",
+        &text,
+        "bullet",
+        "time step (set by the Courant limit) = ",
+    );
 }
 
 #[test]

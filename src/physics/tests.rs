@@ -540,7 +540,8 @@ fn axis_passes(ps: &mut Particles<2>, mats: &[Material]) -> Vec<Forces<2>> {
         repulsion: None,
         is_wall: false,
     };
-    crate::ghosts::make(ps, &[axis], 2.0, 0.0);
+    let hmax = crate::exec::max_of(&ps.h[..ps.n]);
+    crate::ghosts::make(ps, &[axis], 2.0, hmax, 0.0);
     let nl = crate::neighbours::all_pair(&ps.x, &ps.h, ps.n, 2.0);
     let mut r = Vec::new();
     rates::<2, Axisymmetric, CubicSpline>(ps, &nl, mats, &diss(), Correction::Off, &mut r);

@@ -269,6 +269,15 @@ impl Scenario {
         if !finite_pos(s.artificial_stress.n) {
             return Err(self.error("solver.artificial_stress.n", "must be > 0"));
         }
+        if !finite_pos(s.runaway.energy_tolerance) && s.runaway.energy_tolerance != f64::INFINITY {
+            return Err(self.error("solver.runaway.energy_tolerance", "must be > 0 (inf: off)"));
+        }
+        if !(0.0..1.0).contains(&s.runaway.dt_fraction) {
+            return Err(self.error(
+                "solver.runaway.dt_fraction",
+                format!("must be in [0, 1), got {}", s.runaway.dt_fraction),
+            ));
+        }
         let c = &s.contact;
         if let Some(d) = c.d {
             pos("contact.d", d)?;

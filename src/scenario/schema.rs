@@ -150,6 +150,9 @@ pub struct Solver {
     /// enlarged by 100 times its largest side)
     #[serde(default)]
     pub bounds: Option<Bounds>,
+    /// when a run that goes wrong without a NaN is stopped
+    #[serde(default)]
+    pub runaway: crate::solver::Runaway,
 }
 
 /// An axis-aligned box, vectors of the geometry's dimension.
