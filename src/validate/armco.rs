@@ -9,7 +9,7 @@
 //! the finest row is reported in both. The max temperature does not converge (it is the peak at
 //! the corner of the impact face): it is only a regression check in the quick form.
 
-use super::rungs::{load, run_rung};
+use super::common::{load, run_rung};
 use super::{Check, RungResult};
 use std::path::Path;
 

@@ -5,7 +5,7 @@
 //! tolerances of the convergence table in docs/validation.md; the gap to the experiment (a
 //! sphere: cloud length/width about 1.39, hole about 3.1 cm) is reported, not judged.
 
-use super::rungs::{load, run_rung};
+use super::common::{load, run_rung};
 use super::{Check, RungResult};
 use std::path::Path;
 

@@ -1,12 +1,26 @@
 //! The validation ladder (../shared/reference/validation.md): every rung is a problem with a
 //! known answer, kept as a scenario file under `validation/` (embedded in the binary) plus the
 //! check of its figures. `quick` uses resolutions that fit CI; the default the documented ones.
+//! `registry` lists the rungs in ladder order; each rung lives in a file named for it, with the
+//! helpers they share in `common` (and those of the Taylor bars in `taylor`).
 
 mod armco;
+mod common;
+mod elastic_wave;
+mod flyer_hel;
+mod flyer_hugoniot;
 mod hvi;
+mod jaumann;
+mod kernels;
+mod neighbours;
+mod plate;
+mod registry;
 pub mod riemann;
-mod rungs;
+mod rings;
+mod sod;
 pub mod taylor;
+mod taylor_42crmo4;
+mod taylor_copper;
 
 use serde::Serialize;
 
@@ -113,7 +127,7 @@ pub struct Rung {
 
 /// Every rung, in ladder order.
 pub fn ladder() -> Vec<Rung> {
-    rungs::all()
+    registry::all()
 }
 
 /// Run the ladder (or the rungs named in `only`). Errors of a rung become a failed row.

@@ -186,6 +186,19 @@ pub fn summary_rows(
     Ok(rows)
 }
 
+/// Figures of a Taylor bar at the end of a run, from the scenario's measures (docs/scenario.md):
+/// (final length, impact-face diameter, maximum effective plastic strain, maximum temperature).
+/// Surfaces lie half a spacing outside the outermost particle centres.
+pub fn taylor_figures(res: &RunResult) -> Result<(f64, f64, f64, f64), String> {
+    let m = |n: &str| measured(res, n);
+    Ok((
+        m("final_length")?,
+        m("face_diameter")?,
+        m("max_plastic_strain")?,
+        m("max_temperature")?,
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,87 @@
+//! The registry of the ladder: every rung's id, description and function, in ladder order
+//! (the rows of `strike validate` come in this order).
+
+use super::Rung;
+
+/// Every rung, in ladder order.
+pub(super) fn all() -> Vec<Rung> {
+    vec![
+        Rung {
+            id: "kernels",
+            description: "every kernel integrates to 1 and its gradient to 0, in 1D/2D/3D",
+            run: super::kernels::kernels,
+        },
+        Rung {
+            id: "neighbours",
+            description: "cell-list pairs identical to all-pair search",
+            run: super::neighbours::neighbours_rung,
+        },
+        Rung {
+            id: "sod",
+            description: "Sod shock tube against the exact Riemann solution",
+            run: super::sod::sod,
+        },
+        Rung {
+            id: "flyer-hugoniot",
+            description: "Mie-Grüneisen symmetric plate impact against Rankine-Hugoniot",
+            run: super::flyer_hugoniot::flyer_hugoniot,
+        },
+        Rung {
+            id: "flyer-hel",
+            description: "elastic precursor of an elastic-plastic plate impact at the HEL",
+            run: super::flyer_hel::flyer_hel,
+        },
+        Rung {
+            id: "jaumann-rotation",
+            description: "a stressed disc in rigid rotation keeps its stress invariants",
+            run: super::jaumann::jaumann_rotation,
+        },
+        Rung {
+            id: "elastic-wave",
+            description: "elastic wave speed sqrt((K + 4G/3)/rho) in uniaxial strain",
+            run: super::elastic_wave::elastic_wave,
+        },
+        Rung {
+            id: "oscillating-plate",
+            description: "Gray et al. (2001) clamped elastic plate: period from thin-plate theory",
+            run: super::plate::oscillating_plate,
+        },
+        Rung {
+            id: "rings",
+            description: "Gray et al. (2001) rubber rings bounce whole with artificial stress only",
+            run: super::rings::rings,
+        },
+        Rung {
+            id: "taylor-42crmo4-rz",
+            description: "Taylor bar, 42CrMo4, axisymmetric, against finite elements",
+            run: super::taylor_42crmo4::taylor_42crmo4,
+        },
+        Rung {
+            id: "taylor-42crmo4-3d",
+            description: "Taylor bar, 42CrMo4, 3D quarter model, against finite elements",
+            run: super::taylor_42crmo4::taylor_42crmo4_3d,
+        },
+        Rung {
+            id: "taylor-copper-rz",
+            description: "Taylor bar, OFHC copper, axisymmetric, against experiment",
+            run: super::taylor_copper::taylor_copper,
+        },
+        Rung {
+            id: "armco-plane-strain",
+            description:
+                "seed example (b): Armco bar on a rigid wall, plane strain, converged figures",
+            run: super::armco::armco,
+        },
+        Rung {
+            id: "hvi-al-plane-strain",
+            description: "aluminium cylinder on a plate at 6180 m/s, plane strain: cloud and hole",
+            run: super::hvi::plane_strain,
+        },
+        Rung {
+            id: "hvi-al-sphere-3d",
+            description:
+                "aluminium sphere on a plate at 6180 m/s, 3D quarter model: cloud and hole",
+            run: super::hvi::sphere_3d,
+        },
+    ]
+}
