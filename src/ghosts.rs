@@ -97,6 +97,22 @@ pub fn refresh<const D: usize, S: ImageSource<D>>(
     used
 }
 
+/// A key per pair-visible particle that does not depend on memory order: the stable id of the
+/// particle, or for a ghost that of its source with the set of image sources that made it in
+/// the upper 32 bits (each source acts at most once on a chain, in order, so the set names the
+/// chain). Neighbour rows are ordered by it.
+pub fn stable_keys<const D: usize>(ps: &Particles<D>, keys: &mut Vec<u64>) {
+    let n = ps.n;
+    keys.clear();
+    keys.extend(ps.id[..n].iter().map(|&i| i as u64));
+    for g in 0..ps.n_ghosts() {
+        let parent = ps.ghost_parent[g] as usize;
+        let mask = if parent < n { 0 } else { keys[parent] >> 32 };
+        let mask = mask | 1u64 << (ps.ghost_tf[g] as u32).min(31);
+        keys.push(mask << 32 | ps.id[ps.ghost_src[g] as usize] as u64);
+    }
+}
+
 /// Copy the state fields of the owned particles into their ghosts again (after the owned
 /// density, pressure or sound speed changed, e.g. by summation density).
 pub fn sync_state<const D: usize>(ps: &mut Particles<D>) {

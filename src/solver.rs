@@ -184,6 +184,11 @@ pub struct Solver<const D: usize, G: Geometry<D>, K: Kernel> {
     energy_scale: f64,
     /// global reductions (one process: the identity)
     exec: Box<dyn Reduce>,
+    /// the stable keys of the pair-visible particles (neighbour-row order)
+    keys: Vec<u64>,
+    /// the owned particles in id order (`by_id[id]` is the index): the sums over particles
+    /// run in this order, whatever the memory order
+    by_id: Vec<u32>,
     grid: CellGrid<D>,
     nl: NeighbourList,
     /// pairs across bodies (contact on)
@@ -261,6 +266,8 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             balance0: 0.0,
             energy_scale: 0.0,
             exec: Box::new(Local),
+            keys: Vec::new(),
+            by_id: Vec::new(),
             grid: CellGrid::default(),
             nl: NeighbourList::default(),
             cross: NeighbourList::default(),
@@ -304,6 +311,8 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             + heap_bytes(&self.h_build)
             + heap_bytes(&self.counts)
             + heap_bytes(&self.live)
+            + heap_bytes(&self.keys)
+            + heap_bytes(&self.by_id)
             + self.half.heap_bytes()
     }
 
@@ -318,6 +327,16 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         let mut order: Vec<u32> = (0..self.ps.n as u32).collect();
         order.sort_by_key(|&i| (keys[i as usize], i));
         self.ps.permute(&order);
+        self.index_by_id();
+    }
+
+    /// `by_id` from the current memory order.
+    fn index_by_id(&mut self) {
+        let n = self.ps.n;
+        self.by_id.resize(n, 0);
+        for i in 0..n {
+            self.by_id[self.ps.id[i] as usize] = i as u32;
+        }
     }
 
     /// Pressure, sound speed for owned particles from rho and e.
@@ -387,6 +406,9 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             }
             SearchKind::AllPair => neighbours::all_pair(&self.ps.x, &self.ps.h, self.ps.n, support),
         };
+        // rows in stable-id order: the sums do not depend on the memory order
+        ghosts::stable_keys(&self.ps, &mut self.keys);
+        self.nl.order_rows(&self.keys);
         if self.settings.contact.is_some() {
             // the SPH sums stay within each body; the pairs across bodies go to the contact pass
             let (same, cross) = contact::split(&self.nl, &self.ps.body);
@@ -679,7 +701,8 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         }
         self.dt = dt;
         // power of the walls, and of the supports holding fixed particles, at the evaluation state
-        let power = exec::sum_ordered((0..n).map(|i| {
+        let power = exec::sum_ordered(self.by_id.iter().map(|&i| {
+            let i = i as usize;
             let a = if self.ps.fixed[i] {
                 -self.ps.a[i]
             } else {
@@ -689,9 +712,10 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         }));
         self.wall_work += self.exec.sum(power) * dt;
         if !self.contact.is_empty() {
-            let power = exec::sum_ordered(
-                (0..n).map(|i| self.ps.m[i] * self.contact[i].a_rep.dot(self.ps.v[i])),
-            );
+            let power = exec::sum_ordered(self.by_id.iter().map(|&i| {
+                let i = i as usize;
+                self.ps.m[i] * self.contact[i].a_rep.dot(self.ps.v[i])
+            }));
             self.contact_work += self.exec.sum(power) * dt;
         }
         integrate::correct(
@@ -759,8 +783,9 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             contact_work: self.contact_work,
             ..Default::default()
         };
-        // sums in index order, then across processes
-        for i in 0..self.ps.n {
+        // sums in id order, then across processes
+        for &i in &self.by_id {
+            let i = i as usize;
             let v = self.v_now(i);
             let m = self.ps.m[i];
             g.kinetic += 0.5 * m * v.norm2();
@@ -939,6 +964,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Simulation for Solver<D, G, K> {
         };
         let (ps, clock, counts) = checkpoint::decode_state::<D>(solver, &want)?;
         self.ps = ps;
+        self.index_by_id();
         self.time = clock.time;
         self.step = clock.step;
         self.dt = clock.dt;

@@ -65,3 +65,62 @@ fn free_bodies_conserve_linear_momentum() {
         );
     }
 }
+
+/// Neighbour rows in stable-id order: the results do not depend on the memory order of the
+/// particles, so sorting them for locality every step, every 25 steps or never gives the same
+/// bits (an axisymmetric bar on a wall with the axis, and two bodies in contact).
+#[test]
+fn bit_identical_whatever_the_locality_sorting() {
+    let bar = r#"
+geometry = "axisymmetric"
+[solver]
+end_time = 1.0
+max_steps = 120
+h_over_dx = 1.3
+smoothing = "density"
+gradient_correction = "full"
+[[body]]
+name = "bar"
+material = "ofhc-copper"
+spacing = 2.5e-4
+velocity = [0.0, -190.0]
+shape = { type = "rectangle", min = [0.0, 0.0], max = [2e-3, 4e-3] }
+[[wall]]
+point = [0.0, 0.0]
+normal = [0.0, 1.0]
+"#;
+    let blocks = COLLIDE.replace(
+        "h_over_dx = 1.3\n",
+        "h_over_dx = 1.3\nmax_steps = 120\n[solver.contact]\nenabled = true\n",
+    );
+    for (name, text) in [("bar", bar.to_string()), ("blocks", blocks)] {
+        let fields = |sort_every: u64| {
+            let t = text.replace(
+                "[solver]\n",
+                &format!("[solver]\nsort_every = {sort_every}\n"),
+            );
+            let sc = scenario::parse(&t, std::path::Path::new("sorting.toml")).unwrap();
+            let r = run(&sc, &RunOptions::default()).expect("run");
+            let f = r.final_frame;
+            let mut all: Vec<f64> = f.positions.iter().flatten().copied().collect();
+            for (_, v) in &f.scalars {
+                all.extend(v);
+            }
+            for (_, v) in &f.vectors {
+                all.extend(v.iter().flatten());
+            }
+            (all, r.last)
+        };
+        let (every, g1) = fields(1);
+        let (some, g25) = fields(25);
+        let (never, gn) = fields(1_000_000_000);
+        assert!(
+            every == some && some == never,
+            "{name}: fields depend on the sorting"
+        );
+        assert!(
+            g1 == g25 && g25 == gn,
+            "{name}: energies depend on the sorting"
+        );
+    }
+}

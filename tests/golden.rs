@@ -104,7 +104,7 @@ velocity = [-200.0, 0.0]
 lattice = "hex"
 shape = { type = "circle", center = [6.3e-3, 1.5e-3], radius = 2e-3 }
 "#,
-        0x38b7a0f7678dee99,
+        0x4780dc392233cdd0,
     ),
     // plane strain: the full gradient correction, the consistent artificial stress, a no-slip
     // ghost wall and a repulsive wall, a fixed body
@@ -142,7 +142,7 @@ point = [3.25e-3, 0.0]
 normal = [-1.0, 0.0]
 kind = "repulsive"
 "#,
-        0x2629a61848f1972a,
+        0x5c488ef8e0f8b736,
     ),
     // axisymmetric: a copper Taylor bar onto a ghost anvil, Johnson-Cook, Balsara, density
     // smoothing, velocity-gradient correction
@@ -168,7 +168,7 @@ shape = { type = "rectangle", min = [0.0, 0.0], max = [2e-3, 5e-3] }
 point = [0.0, 0.0]
 normal = [0.0, 1.0]
 "#,
-        0x33533b3d9d136064,
+        0xe91b289ed125f4fc,
     ),
     // axisymmetric: a sphere on a plate at hypervelocity, summation density, skin 0
     (
@@ -193,7 +193,7 @@ material = "aluminium"
 spacing = 2.5e-4
 shape = { type = "rectangle", min = [0.0, -1e-3], max = [3e-3, 0.0] }
 "#,
-        0x45413f0a20fa8e16,
+        0x0d8ddbb597f56965,
     ),
     // 3D: a quarter model of a sphere on a plate, two clipped symmetry planes, density smoothing,
     // skin 0.1
@@ -227,7 +227,7 @@ point = [0.0, 0.0, 0.0]
 normal = [0.0, 1.0, 0.0]
 clip = true
 "#,
-        0x8cb42fd17e4a5584,
+        0x3036f7e1a6be767a,
     ),
     // 3D: two blocks in contact, the full correction, a ghost wall, Johnson-Cook with the radial
     // return

@@ -49,6 +49,32 @@ impl NeighbourList {
     pub fn total(&self) -> usize {
         self.idx.len()
     }
+    /// Order every row by `key` (one value per pair-visible particle, all distinct), so that the
+    /// sums over a row do not depend on where the particles sit in memory: with stable ids as
+    /// keys, not on the locality sorting, the thread count or (later) the domain decomposition.
+    pub fn order_rows(&mut self, key: &[u64]) {
+        const CHUNK: usize = 512;
+        let n = self.len();
+        let start = &self.start;
+        // disjoint ranges of CHUNK rows each, sorted in parallel
+        let mut parts: Vec<&mut [u32]> = Vec::with_capacity(n.div_ceil(CHUNK));
+        let mut rest: &mut [u32] = &mut self.idx[..];
+        let mut at = 0;
+        for c in 0..n.div_ceil(CHUNK) {
+            let end = start[((c + 1) * CHUNK).min(n)];
+            let (a, b) = std::mem::take(&mut rest).split_at_mut(end - at);
+            parts.push(a);
+            rest = b;
+            at = end;
+        }
+        parts.into_par_iter().enumerate().for_each(|(c, part)| {
+            let base = start[c * CHUNK];
+            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                part[start[i] - base..start[i + 1] - base]
+                    .sort_unstable_by_key(|&j| key[j as usize]);
+            }
+        });
+    }
     fn from_rows(rows: Vec<Vec<u32>>) -> Self {
         let mut start = Vec::with_capacity(rows.len() + 1);
         start.push(0);
