@@ -100,30 +100,41 @@ fn particle_leaving_default_bounds() {
 
 #[test]
 fn density_blown_to_zero_by_huge_tension() {
-    // e = -1e9 J/kg: a Mie-Grueneisen tension of tens of GPa tears the block apart (the
-    // energy check, which stops this run first, is off here)
+    // e = -1e11 J/kg: a Mie-Grueneisen tension Gamma0 rho0 e of 557 TPa tears the block apart
+    // (-1e9 was enough while the thermal term was Gamma0 rho e; with Gamma rho = Gamma0 rho0,
+    // issue 23, the block at -1e9 and -1e10 flies apart with positive densities). The energy
+    // check, which would stop this run first, is off here
     let text = scenario(
         "end_time = 2e-6\n[solver.runaway]\nenergy_tolerance = inf",
         "blob",
         2.5e-4,
         3e-3,
-        "energy = -1e9",
+        "energy = -1e11",
     );
     fails("density", &text, "blob", "density = -");
 }
 
-/// A runaway without a NaN: the torn block's energy balance moves by 5 % within 5 steps; the run
-/// stops there, naming the particle whose energy moved most.
+/// The energy check: a plate impact at 2 km/s whose balance moves by more than a tolerance
+/// forced down to 1e-6 (the default 5 % catches the runaways of issue 23, which the formulation
+/// fix of that issue removed) stops with the cause and the particle whose energy moved most.
 #[test]
 fn energy_runaway_stops_the_run() {
-    let text = scenario("end_time = 2e-6", "blob", 2.5e-4, 3e-3, "energy = -1e9");
-    let msg = fails(
+    let text = format!(
+        "{}[[body]]\nname = \"flyer\"\nmaterial = \"aluminium\"\nspacing = 2.5e-4\nvelocity = [0.0, -2000.0]\nshape = {{ type = \"rectangle\", min = [0.0, 3.25e-3], max = [3e-3, 4.25e-3] }}\n",
+        scenario(
+            "end_time = 2e-6\n[solver.runaway]\nenergy_tolerance = 1e-6",
+            "plate",
+            2.5e-4,
+            3e-3,
+            ""
+        )
+    );
+    fails(
         "energy",
         &text,
-        "blob",
-        "energy balance (relative drift beyond the tolerance 5e-2",
+        "plate",
+        "energy balance (relative drift beyond the tolerance 1e-6",
     );
-    assert!(msg.contains("at step 5 "), "{msg}");
 }
 
 /// A collapsing time step: a plate impact at 2 km/s raises the sound speed in the shocked

@@ -279,7 +279,11 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
                 } else {
                     de += 0.5 * mj * (pbar + pij) * vij.dot(g) - mj * w;
                 }
-                if diss.heat.is_some() {
+                // artificial heat, only between particles of the same material: across the
+                // contact of two materials e jumps at equal pressure (a steel flyer on aluminium
+                // at 5 km/s: 1.9 against 6.5 MJ/kg), and conducting it toward equal e cooled the
+                // aluminium's interface particle into the EOS's collapsing branch (issue 23)
+                if diss.heat.is_some() && ps.mat[i] == ps.mat[j] {
                     let qbar = 0.5 * (qi + heat_q[j]);
                     heat += heat::pair_term(mj, qbar, rhobar, r2, hbar, ps.e[i], ps.e[j], xij, g);
                 }

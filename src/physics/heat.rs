@@ -1,5 +1,7 @@
 //! Artificial heat (Liu & Liu 2003 eq. 4.74, after Fulk 1994 / Noh 1987): a conduction of the
-//! specific internal energy between neighbours, q_i = g1 h c + g2 h^2 (|div v| - div v).
+//! specific internal energy between neighbours of the same material (the contact of two
+//! materials is not conducted across: e jumps there at equal pressure), q_i = g1 h c +
+//! g2 h^2 (|div v| - div v).
 
 use crate::geometry::V;
 

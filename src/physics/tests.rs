@@ -528,6 +528,69 @@ fn two_particles_by_hand() {
     assert!((f[0].de - 0.5 * k * 2.0 * g).abs() < 1e-9 * k * g);
 }
 
+/// The artificial heat by hand: two particles at rest at equal pressure, r = h = 1 mm
+/// (cubic spline 1D: dW/dr = -1/(2 h^2), x.grad W = -500), e 1e5 and 3e5 J/kg, m 2, rho
+/// 2785, c 5000: q = g1 h c = 0.5 m^2/s and de_1 = 2 m q/(rho (r^2 + 0.01 h^2)) (e_1 - e_2)
+/// x.grad W = 2 * 2 * 0.5/(2785 * 1.01e-6) * 1e8 J/kg/s within a material, and nothing
+/// between aluminium and copper (same pressure, same state otherwise).
+#[test]
+fn artificial_heat_by_hand_within_and_across_materials() {
+    let al = library::find("aluminium-hydro").unwrap();
+    let cu = library::find("ofhc-copper").unwrap();
+    let mats = vec![al, cu];
+    for mat1 in [0u16, 1] {
+        let mut ps = Particles::<1> {
+            n: 2,
+            ..Default::default()
+        };
+        for (x, e, mat) in [(0.0, 1e5, 0u16), (1e-3, 3e5, mat1)] {
+            ps.x.push(V([x]));
+            ps.v.push(V([0.0]));
+            ps.m.push(2.0);
+            ps.rho.push(2785.0);
+            ps.e.push(e);
+            ps.p.push(1e9);
+            ps.c.push(5000.0);
+            ps.h.push(1e-3);
+            ps.s.push(Sym3::ZERO);
+            ps.r.push(Sym3::ZERO);
+            ps.dp.push(1e-3);
+            ps.mat.push(mat);
+            ps.body.push(mat as u32);
+        }
+        let nl = crate::neighbours::all_pair(&ps.x, &ps.h, 2, 2.0);
+        let mut r = Vec::new();
+        rates::<1, Cartesian, CubicSpline>(&ps, &nl, &mats, &diss(), Correction::Off, &mut r);
+        let mut f = Vec::new();
+        forces::<1, Cartesian, CubicSpline>(
+            &ps,
+            &nl,
+            &r,
+            &diss(),
+            None,
+            None,
+            &mut Vec::new(),
+            &mut f,
+        );
+        let want = if mat1 == 0 {
+            2.0 * 2.0 * 0.5 / (2785.0 * 1.01e-6) * 1e8
+        } else {
+            0.0
+        };
+        assert!(
+            (f[0].de - want).abs() <= 1e-12 * want,
+            "{} vs {want}",
+            f[0].de
+        );
+        assert!(
+            (f[1].de + want).abs() <= 1e-12 * want,
+            "{} vs {}",
+            f[1].de,
+            -want
+        );
+    }
+}
+
 /// Mirror ghosts of the axis r = 0 for `ps`, then the rate and force passes (axisymmetric,
 /// all-pair lists, viscosity and heat).
 fn axis_passes(ps: &mut Particles<2>, mats: &[Material]) -> Vec<Forces<2>> {

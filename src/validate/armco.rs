@@ -23,11 +23,13 @@ struct Row {
 }
 
 /// dx = 0.4 mm (1197 particles)
+/// (re-measured after the Mie-Grüneisen change of issue 23; before: 21.169e-3, 16.587e-3,
+/// 1.3707, 398.57. The 0.2 and 0.1 mm rows are from before it, not re-measured)
 const DX04: Row = Row {
-    length: 21.169e-3,
-    face: 16.587e-3,
-    eps: 1.3707,
-    temp: 398.57,
+    length: 21.151e-3,
+    face: 16.658e-3,
+    eps: 1.5577,
+    temp: 398.43,
 };
 /// dx = 0.2 mm (4826 particles)
 const DX02: Row = Row {

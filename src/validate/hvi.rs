@@ -18,11 +18,13 @@ type Expected = [(&'static str, f64, f64); 4];
 
 /// Plane strain, dx 0.4 mm (quick): its own figures. The tolerance, 3 %, is far below the
 /// change to the next resolution (docs/validation.md), so a regression shows.
+/// Re-measured after the Mie-Grüneisen change of issue 23 (before: 71.24, 44.78 mm, 1.591,
+/// 33.11 mm); the full rows are from before it.
 const PS_QUICK: Expected = [
-    ("cloud_length", 71.24e-3, 0.03),
-    ("cloud_width", 44.78e-3, 0.03),
-    ("cloud_ratio", 1.591, 0.03),
-    ("hole_diameter", 33.11e-3, 0.03),
+    ("cloud_length", 70.58e-3, 0.03),
+    ("cloud_width", 44.64e-3, 0.03),
+    ("cloud_ratio", 1.581, 0.03),
+    ("hole_diameter", 33.22e-3, 0.03),
 ];
 
 /// Plane strain, dx 0.2 mm (the example's resolution). Tolerances: the change from dx 0.3 mm
@@ -36,11 +38,14 @@ const PS_FULL: Expected = [
 ];
 
 /// 3D quarter model, dx 1 mm (quick): its own figures, 3 % as for plane strain.
+/// Re-measured after the Mie-Grüneisen change of issue 23 (before: 55.74, 28.99 mm, 1.923,
+/// 23.49 mm: the width moved +4.5 %, of which -3.2 % from the closed-form Hugoniot alone and
+/// +3.1 % from Gamma rho = Gamma0 rho0 alone).
 const S3_QUICK: Expected = [
-    ("cloud_length", 55.74e-3, 0.03),
-    ("cloud_width", 28.99e-3, 0.03),
-    ("cloud_ratio", 1.923, 0.03),
-    ("hole_diameter", 23.49e-3, 0.03),
+    ("cloud_length", 56.78e-3, 0.03),
+    ("cloud_width", 30.29e-3, 0.03),
+    ("cloud_ratio", 1.875, 0.03),
+    ("hole_diameter", 23.30e-3, 0.03),
 ];
 
 /// 3D quarter model, dx 0.35 mm (the example's 0.5 mm scaled by 0.7; 73 440 particles).

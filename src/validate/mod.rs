@@ -14,6 +14,7 @@ mod jaumann;
 mod kernels;
 mod neighbours;
 mod plate;
+mod plate_impact;
 mod registry;
 pub mod riemann;
 mod rings;

@@ -27,6 +27,11 @@ pub(super) fn all() -> Vec<Rung> {
             run: super::flyer_hugoniot::flyer_hugoniot,
         },
         Rung {
+            id: "plate-impact-matrix",
+            description: "1D plate impacts of every pair of library metals at 1-8 km/s against impedance match",
+            run: super::plate_impact::matrix,
+        },
+        Rung {
             id: "flyer-hel",
             description: "elastic precursor of an elastic-plastic plate impact at the HEL",
             run: super::flyer_hel::flyer_hel,
