@@ -226,6 +226,12 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         body_names: Vec<String>,
     ) -> Self {
         let n = init.len();
+        // a particle's material index names its material, not its body: bodies of equal
+        // materials share the first index (the artificial heat acts within a material)
+        let params: Vec<MaterialParams> = mats.iter().map(Material::params).collect();
+        let same: Vec<u16> = (0..params.len())
+            .map(|k| (0..k).find(|&q| params[q] == params[k]).unwrap_or(k) as u16)
+            .collect();
         // every field starts at zero; the initial state sets the rest
         let mut ps = Particles::<D>::with_len(n);
         for (k, p) in init.iter().enumerate() {
@@ -237,7 +243,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             ps.e[k] = p.e;
             ps.h[k] = p.h;
             ps.dp[k] = p.spacing;
-            ps.mat[k] = p.mat;
+            ps.mat[k] = same[p.mat as usize];
             ps.body[k] = p.body;
             ps.fixed[k] = p.fixed;
             ps.id[k] = k as u32;
@@ -249,7 +255,6 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             ps.p[k] = m.eos.pressure(m.rho0, p.rho, p.e);
             ps.c[k] = m.wave_speed2(p.rho, p.e).sqrt();
         }
-        let params = mats.iter().map(Material::params).collect();
         let mut s = Solver {
             ps,
             mats,

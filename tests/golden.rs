@@ -72,7 +72,7 @@ normal = [1.0]
 point = [0.2]
 normal = [-1.0]
 "#,
-        0x0670b3f55936bc91,
+        0x08d63a2c76345956,
     ),
     // plane strain: two bodies collide with contact, the Balsara switch, XSPH and skin 0
     (
@@ -142,7 +142,7 @@ point = [3.25e-3, 0.0]
 normal = [-1.0, 0.0]
 kind = "repulsive"
 "#,
-        0x3d25fd33afe4dc5d,
+        0x49921219925bf901,
     ),
     // axisymmetric: a copper Taylor bar onto a ghost anvil, Johnson-Cook, Balsara, density
     // smoothing, velocity-gradient correction
@@ -193,7 +193,7 @@ material = "aluminium"
 spacing = 2.5e-4
 shape = { type = "rectangle", min = [0.0, -1e-3], max = [3e-3, 0.0] }
 "#,
-        0xb292d9acf9060da5,
+        0x889c896c1dd1cfac,
     ),
     // 3D: a quarter model of a sphere on a plate, two clipped symmetry planes, density smoothing,
     // skin 0.1
@@ -227,7 +227,7 @@ point = [0.0, 0.0, 0.0]
 normal = [0.0, 1.0, 0.0]
 clip = true
 "#,
-        0xdf9037534e904eda,
+        0x4abbf36beec4bf00,
     ),
     // 3D: two blocks in contact, the full correction, a ghost wall, Johnson-Cook with the radial
     // return
