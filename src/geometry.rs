@@ -346,6 +346,11 @@ pub trait Geometry<const D: usize>: Copy + Send + Sync + Default + 'static {
     fn inv_radius(_x: &V<D>, _h: f64) -> f64 {
         0.0
     }
+    /// The image sources the geometry itself needs, before any of the scenario's (the axis of
+    /// an axisymmetric run); none in Cartesian geometries.
+    fn own_planes() -> Vec<crate::boundary::Plane<D>> {
+        Vec::new()
+    }
 }
 
 /// Cartesian geometry in D dimensions: D = 1 is uniaxial strain, D = 2 plane strain, D = 3 full 3D.
@@ -384,6 +389,18 @@ impl Geometry<2> for Axisymmetric {
     #[inline(always)]
     fn inv_radius(x: &V<2>, h: f64) -> f64 {
         1.0 / Self::regularised_radius(x, h)
+    }
+    /// The axis r = 0: mirror ghosts with v_r reversed.
+    fn own_planes() -> Vec<crate::boundary::Plane<2>> {
+        use crate::boundary::{Plane, Slip, WallKind};
+        vec![Plane {
+            point: V::ZERO,
+            normal: V([1.0, 0.0]),
+            kind: WallKind::Ghost,
+            slip: Slip::Free,
+            repulsion: None,
+            is_wall: false,
+        }]
     }
 }
 

@@ -176,18 +176,8 @@ fn planes<const D: usize>(sc: &Scenario, bodies: &[BodySeeds]) -> Vec<Plane<D>> 
         .flat_map(|b| b.seeds.iter())
         .map(|s| (s.v[0] * s.v[0] + s.v[1] * s.v[1] + s.v[2] * s.v[2]).sqrt())
         .fold(0.0, f64::max);
+    // the axis of an axisymmetric run is the geometry's own (`Geometry::own_planes`)
     let mut out = Vec::new();
-    if sc.geometry == GeometryKind::Axisymmetric {
-        // the axis: mirror ghosts with v_r reversed
-        out.push(Plane {
-            point: V::ZERO,
-            normal: V::from_slice(&[1.0, 0.0]),
-            kind: WallKind::Ghost,
-            slip: Slip::Free,
-            repulsion: None,
-            is_wall: false,
-        });
-    }
     for s in &sc.symmetry {
         out.push(Plane {
             point: V::from_slice(&s.point),

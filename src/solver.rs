@@ -255,6 +255,8 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             ps.p[k] = m.eos.pressure(m.rho0, p.rho, p.e);
             ps.c[k] = m.wave_speed2(p.rho, p.e).sqrt();
         }
+        // the geometry's own image sources (the axis) come first
+        let planes: Vec<Plane<D>> = G::own_planes().into_iter().chain(planes).collect();
         let mut s = Solver {
             ps,
             mats,
