@@ -8,14 +8,11 @@ use crate::contact::ContactParams;
 use crate::geometry::{Axisymmetric, Cartesian, Geometry, GeometryKind, V};
 use crate::integrate::StepLimits;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, Lucy, WendlandC2};
-use crate::neighbours::SearchKind;
 use crate::output::png::{field_picture, PictureOptions};
 use crate::output::{csv::CsvWriter, pvd::PvdSeries, summary, vtu, Frame};
-use crate::physics::{ArtificialStress, ArtificialStressForm, Correction, Dissipation, Heat};
-use crate::scenario::{self, BodySeeds, GradientCorrection, KernelChoice, Scenario, ScenarioError};
-use crate::solver::{
-    DensityMode, Fault, Globals, ParticleInit, Settings, Simulation, Smoothing, Solver,
-};
+use crate::physics::{ArtificialStress, Dissipation, Heat};
+use crate::scenario::{self, BodySeeds, KernelChoice, Scenario, ScenarioError};
+use crate::solver::{Fault, Globals, ParticleInit, Settings, Simulation, Solver};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -122,18 +119,9 @@ pub fn settings(sc: &Scenario) -> Settings {
             dt_max: s.dt_max.unwrap_or(f64::INFINITY),
             dt_min: s.end_time * 1e-12,
         },
-        smoothing: match s.smoothing {
-            scenario::Smoothing::Constant => Smoothing::Constant,
-            scenario::Smoothing::Density => Smoothing::Density,
-        },
-        density: match s.density {
-            scenario::DensityMethod::Continuity => DensityMode::Continuity,
-            scenario::DensityMethod::Summation => DensityMode::Summation,
-        },
-        search: match s.neighbours {
-            scenario::NeighbourMethod::CellList => SearchKind::CellList,
-            scenario::NeighbourMethod::AllPair => SearchKind::AllPair,
-        },
+        smoothing: s.smoothing,
+        density: s.density,
+        search: s.neighbours,
         dissipation: Dissipation {
             viscosity: s.viscosity,
             heat: s.heat.enabled.then_some(Heat {
@@ -143,21 +131,14 @@ pub fn settings(sc: &Scenario) -> Settings {
             art_stress: (s.artificial_stress.enabled && any_strength).then_some(ArtificialStress {
                 eps: s.artificial_stress.eps,
                 n: s.artificial_stress.n,
-                form: match s.artificial_stress.form {
-                    scenario::ArtificialStressForm::Monaghan => ArtificialStressForm::Monaghan,
-                    scenario::ArtificialStressForm::Consistent => ArtificialStressForm::Consistent,
-                },
+                form: s.artificial_stress.form,
             }),
             xsph: s.xsph,
         },
         sort_every: s.sort_every.max(1),
         neighbour_skin: s.neighbour_skin,
-        max_neighbours: 4000,
-        gradient_correction: match s.gradient_correction {
-            GradientCorrection::Off => Correction::Off,
-            GradientCorrection::VelocityGradient => Correction::VelocityGradient,
-            GradientCorrection::Full => Correction::Full,
-        },
+        max_neighbours: Settings::default().max_neighbours,
+        gradient_correction: s.gradient_correction,
         // set with the particles (`domain_bounds`)
         bounds: None,
         // set with the particles (`contact_params`)
@@ -189,11 +170,7 @@ fn planes<const D: usize>(sc: &Scenario, bodies: &[BodySeeds]) -> Vec<Plane<D>> 
         });
     }
     for w in &sc.walls {
-        let kind = match w.kind {
-            scenario::WallKind::Ghost => WallKind::Ghost,
-            scenario::WallKind::Repulsive => WallKind::Repulsive,
-            scenario::WallKind::Both => WallKind::Both,
-        };
+        let kind = w.kind;
         let rp = w.repulsion.unwrap_or(scenario::Repulsion {
             d: None,
             r0: None,
@@ -204,10 +181,7 @@ fn planes<const D: usize>(sc: &Scenario, bodies: &[BodySeeds]) -> Vec<Plane<D>> 
             point: V::from_slice(&w.point),
             normal: V::from_slice(&w.normal),
             kind,
-            slip: match w.slip {
-                scenario::Slip::Free => Slip::Free,
-                scenario::Slip::NoSlip => Slip::NoSlip,
-            },
+            slip: w.slip,
             // defaults: r0 = half the smallest spacing (the stand-off of the first particle layer
             // from a wall at the body surface), D = the square of the largest speed
             repulsion: Some(Repulsion {

@@ -19,8 +19,9 @@ use crate::physics::{self, Correction, Dissipation, Forces, Payload, Rates};
 use rayon::prelude::*;
 use std::marker::PhantomData;
 
-/// How the smoothing length evolves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// How the smoothing length evolves (the scenario's `smoothing`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Smoothing {
     #[default]
     Constant,
@@ -28,8 +29,9 @@ pub enum Smoothing {
     Density,
 }
 
-/// How density is found.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// How density is found (the scenario's `density`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum DensityMode {
     #[default]
     Continuity,
@@ -99,7 +101,7 @@ impl Default for Settings {
                 xsph: 0.0,
             },
             sort_every: 25,
-            max_neighbours: 2000,
+            max_neighbours: 4000,
             gradient_correction: Correction::Off,
             bounds: None,
             contact: None,

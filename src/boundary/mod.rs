@@ -5,20 +5,27 @@
 use crate::geometry::{Sym3, T3, V};
 use crate::ghosts::{ImageSource, ImageTransform};
 
-/// Velocity condition of a mirror plane.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Velocity condition of a mirror plane (the scenario's `slip`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Slip {
     /// tangential velocity kept, normal reversed (symmetry planes, frictionless walls, the axis)
+    #[default]
     Free,
     /// the whole velocity reversed relative to the wall
     NoSlip,
 }
 
-/// How a wall acts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How a wall acts (the scenario's `kind`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum WallKind {
+    /// type II mirror (ghost) particles
+    #[default]
     Ghost,
+    /// type I Monaghan (1994) repulsive force
     Repulsive,
+    /// both
     Both,
 }
 

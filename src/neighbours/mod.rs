@@ -89,7 +89,8 @@ impl NeighbourList {
 }
 
 /// Which search a run uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum SearchKind {
     #[default]
     CellList,

@@ -14,7 +14,8 @@ pub struct ArtificialStress {
 }
 
 /// The pair weight of the artificial stress (docs/physics.md, "Artificial stress").
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum ArtificialStressForm {
     /// f^n as published (Monaghan 2000, Gray et al. 2001). Its continuum part acts like a
     /// stress -phi eps sigma+ (phi = 0.50 on a square lattice with h = 1.2 dx): tension is

@@ -4,7 +4,8 @@
 use crate::geometry::T3;
 
 /// Kernel gradient correction (Randles & Libersky 1996; Bonet & Lok 1999).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Correction {
     #[default]
     Off,

@@ -41,53 +41,21 @@ pub struct Scenario {
 /// "lucy" or "lucy-quartic", "wendland-c2").
 pub use crate::kernel::KernelKind as KernelChoice;
 
-/// How the smoothing length evolves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Smoothing {
-    /// h = h0
-    #[default]
-    Constant,
-    /// h = h0 (rho0/rho)^(1/d)
-    Density,
-}
-
-/// How density is found.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum DensityMethod {
-    #[default]
-    Continuity,
-    Summation,
-}
-
-/// Kernel gradient correction.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum GradientCorrection {
-    #[default]
-    Off,
-    VelocityGradient,
-    Full,
-}
-
-/// Neighbour search.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum NeighbourMethod {
-    #[default]
-    CellList,
-    AllPair,
-}
+/// The solver's own option types are the schema (declared once, with their defaults).
+pub use crate::boundary::{Slip, WallKind};
+pub use crate::neighbours::SearchKind as NeighbourMethod;
+pub use crate::physics::ArtificialStressForm;
+pub use crate::physics::Correction as GradientCorrection;
+pub use crate::solver::{DensityMode as DensityMethod, Smoothing};
 
 fn d_cfl() -> f64 {
-    0.3
+    crate::integrate::StepLimits::default().cfl
 }
 fn d_h_over_dx() -> f64 {
     1.2
 }
 fn d_sort_every() -> u64 {
-    25
+    crate::solver::Settings::default().sort_every
 }
 fn d_neighbour_skin() -> f64 {
     crate::solver::DEFAULT_SKIN
@@ -225,14 +193,6 @@ pub struct ArtificialStress {
     pub form: ArtificialStressForm,
 }
 
-/// The pair weight of the artificial stress (docs/physics.md, "Artificial stress").
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum ArtificialStressForm {
-    #[default]
-    Monaghan,
-    Consistent,
-}
 fn d_eps() -> f64 {
     0.3
 }
@@ -447,26 +407,6 @@ pub struct Body {
     #[serde(default)]
     pub fixed: bool,
     pub shape: Shape,
-}
-
-/// How a wall acts on particles.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum WallKind {
-    /// type II mirror (ghost) particles
-    #[default]
-    Ghost,
-    /// type I Monaghan repulsive force
-    Repulsive,
-    Both,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Slip {
-    #[default]
-    Free,
-    NoSlip,
 }
 
 /// Monaghan (1994) repulsion f = D [(r0/r)^p1 - (r0/r)^p2] / r; unset values are the solver's choice.
