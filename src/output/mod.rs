@@ -2,6 +2,7 @@
 //! summaries. Every file is written atomically (temporary file, then rename).
 
 pub mod atomic;
+pub mod catalogue;
 pub mod csv;
 pub mod png;
 pub mod pvd;

@@ -153,10 +153,9 @@ pub fn fmt_time(t: f64) -> String {
     format!("{} {u}", fmt_sig(t / f, 4))
 }
 
-/// Display factor and unit of a field: shown value = SI value / factor.
+/// Display factor and unit of a field (from `catalogue::unit`): shown value = SI value / factor.
 fn field_unit(name: &str, max_abs: f64, length: (f64, &str)) -> (f64, String) {
-    let n = name.to_ascii_lowercase();
-    let has = |k: &[&str]| k.iter().any(|s| n.contains(s));
+    use super::catalogue::{unit, Unit};
     let prefixed = |base: &str| {
         let (f, p) = if max_abs >= 1e9 {
             (1e9, "G")
@@ -169,26 +168,21 @@ fn field_unit(name: &str, max_abs: f64, length: (f64, &str)) -> (f64, String) {
         };
         (f, format!("{p}{base}"))
     };
-    if has(&["pressure", "stress", "mises", "sigma", "yield", "tau"]) {
-        prefixed("Pa")
-    } else if has(&["temperature"]) {
-        (1.0, "K".into())
-    } else if has(&["density"]) || n == "rho" {
-        (1.0, "kg/m³".into())
-    } else if has(&["strain", "damage", "porosity", "distension"]) {
-        (1.0, "-".into())
-    } else if has(&["velocity", "speed", "sound"]) {
-        (1.0, "m/s".into())
-    } else if has(&["energy"]) {
-        let (f, u) = prefixed("J");
-        (f, format!("{u}/kg"))
-    } else if has(&["mass"]) {
-        (1.0, "kg".into())
-    } else if has(&["displacement", "smoothing"]) || ["x", "y", "z", "r", "h"].contains(&n.as_str())
-    {
-        (length.0, length.1.to_string())
-    } else {
-        (1.0, String::new())
+    match unit(name) {
+        Some(Unit::Stress) => prefixed("Pa"),
+        Some(Unit::Temperature) => (1.0, "K".into()),
+        Some(Unit::Density) => (1.0, "kg/m³".into()),
+        Some(Unit::None) => (1.0, "-".into()),
+        Some(Unit::Speed) => (1.0, "m/s".into()),
+        Some(Unit::Acceleration) => prefixed("m/s²"),
+        Some(Unit::SpecificEnergy) => {
+            let (f, u) = prefixed("J");
+            (f, format!("{u}/kg"))
+        }
+        Some(Unit::Mass) => (1.0, "kg".into()),
+        Some(Unit::Length) => (length.0, length.1.to_string()),
+        Some(Unit::Rate) => (1.0, "1/s".into()),
+        None => (1.0, String::new()),
     }
 }
 
@@ -909,7 +903,10 @@ mod tests {
         assert_eq!(fmt_tick(1e-17, 1.0), "0");
         let (f, u) = field_unit("pressure", 3e9, (1e-3, "mm"));
         assert_eq!((f, u.as_str()), (1e9, "GPa"));
-        assert_eq!(field_unit("von_mises_stress", 4e8, (1e-3, "mm")).1, "MPa");
+        assert_eq!(field_unit("effective_stress", 4e8, (1e-3, "mm")).1, "MPa");
+        // the rate is not a strain (it was labelled '-' when units were guessed from names)
+        assert_eq!(field_unit("plastic_strain_rate", 4e4, (1e-3, "mm")).1, "1/s");
+        assert_eq!(field_unit("plastic_strain", 1.5, (1e-3, "mm")).1, "-");
         assert_eq!(field_unit("temperature", 300.0, (1e-3, "mm")).1, "K");
         assert_eq!(field_unit("velocity_y", 300.0, (1e-3, "mm")).1, "m/s");
     }
