@@ -905,7 +905,10 @@ mod tests {
         assert_eq!((f, u.as_str()), (1e9, "GPa"));
         assert_eq!(field_unit("effective_stress", 4e8, (1e-3, "mm")).1, "MPa");
         // the rate is not a strain (it was labelled '-' when units were guessed from names)
-        assert_eq!(field_unit("plastic_strain_rate", 4e4, (1e-3, "mm")).1, "1/s");
+        assert_eq!(
+            field_unit("plastic_strain_rate", 4e4, (1e-3, "mm")).1,
+            "1/s"
+        );
         assert_eq!(field_unit("plastic_strain", 1.5, (1e-3, "mm")).1, "-");
         assert_eq!(field_unit("temperature", 300.0, (1e-3, "mm")).1, "K");
         assert_eq!(field_unit("velocity_y", 300.0, (1e-3, "mm")).1, "m/s");

@@ -225,4 +225,3 @@ pub fn build(sc: &Scenario) -> Result<Box<dyn Simulation>, ScenarioError> {
         GeometryKind::ThreeD => with_kernel::<3, Cartesian>(sc, &bodies),
     })
 }
-
