@@ -18,13 +18,13 @@ type Expected = [(&'static str, f64, f64); 4];
 
 /// Plane strain, dx 0.4 mm (quick): its own figures. The tolerance, 3 %, is far below the
 /// change to the next resolution (docs/validation.md), so a regression shows.
-/// Re-measured after the Mie-Grüneisen change of issue 23 (before: 71.24, 44.78 mm, 1.591,
-/// 33.11 mm); the full rows are from before it.
+/// Re-measured after the Mie-Grüneisen change of issue 23 and the id-ordered rows of issue 16
+/// (before: 71.24, 44.78 mm, 1.591, 33.11 mm); the full rows are from before them.
 const PS_QUICK: Expected = [
-    ("cloud_length", 70.58e-3, 0.03),
-    ("cloud_width", 44.64e-3, 0.03),
-    ("cloud_ratio", 1.581, 0.03),
-    ("hole_diameter", 33.22e-3, 0.03),
+    ("cloud_length", 70.83e-3, 0.03),
+    ("cloud_width", 44.20e-3, 0.03),
+    ("cloud_ratio", 1.602, 0.03),
+    ("hole_diameter", 33.12e-3, 0.03),
 ];
 
 /// Plane strain, dx 0.2 mm (the example's resolution). Tolerances: the change from dx 0.3 mm
@@ -38,14 +38,15 @@ const PS_FULL: Expected = [
 ];
 
 /// 3D quarter model, dx 1 mm (quick): its own figures, 3 % as for plane strain.
-/// Re-measured after the Mie-Grüneisen change of issue 23 (before: 55.74, 28.99 mm, 1.923,
-/// 23.49 mm: the width moved +4.5 %, of which -3.2 % from the closed-form Hugoniot alone and
+/// Re-measured after the Mie-Grüneisen change of issue 23 and the id-ordered rows of issue 16
+/// (before: 55.74, 28.99 mm, 1.923, 23.49 mm; on the issue-23 branch, where the heat stopped at
+/// every body boundary, the width moved +4.5 %: -3.2 % from the closed-form Hugoniot alone and
 /// +3.1 % from Gamma rho = Gamma0 rho0 alone).
 const S3_QUICK: Expected = [
-    ("cloud_length", 56.78e-3, 0.03),
-    ("cloud_width", 30.29e-3, 0.03),
-    ("cloud_ratio", 1.875, 0.03),
-    ("hole_diameter", 23.30e-3, 0.03),
+    ("cloud_length", 56.57e-3, 0.03),
+    ("cloud_width", 30.12e-3, 0.03),
+    ("cloud_ratio", 1.878, 0.03),
+    ("hole_diameter", 23.00e-3, 0.03),
 ];
 
 /// 3D quarter model, dx 0.35 mm (the example's 0.5 mm scaled by 0.7; 73 440 particles).
@@ -161,5 +162,70 @@ pub(super) fn sphere_3d(quick: bool, out: Option<&Path>) -> Result<Vec<RungResul
         "-",
         Check::Report,
     ));
+    Ok(rows)
+}
+
+/// Rung `hvi-steel-on-al` (issue 23): a 4340 steel projectile on the aluminium plate at 6 km/s,
+/// plane strain and the 3D quarter model (the dissimilar pair that ran away before issue 23).
+/// Checks: the run reaches 15 us and its energy balance holds to 1e-3; the cloud and hole are
+/// reported (no reference for this pair).
+pub(super) fn steel_on_aluminium(
+    quick: bool,
+    out: Option<&Path>,
+) -> Result<Vec<RungResult>, String> {
+    let id = "hvi-steel-on-al";
+    let factor = if quick { 2.0 } else { 1.0 };
+    let mut rows = Vec::new();
+    for (what, text, file) in [
+        (
+            "plane strain",
+            include_str!("../../examples/hvi-steel-on-al-plane-strain.toml"),
+            "examples/hvi-steel-on-al-plane-strain.toml",
+        ),
+        (
+            "3D quarter",
+            include_str!("../../examples/hvi-steel-on-al-sphere-3d.toml"),
+            "examples/hvi-steel-on-al-sphere-3d.toml",
+        ),
+    ] {
+        let sc = load(text, file, factor)?;
+        let res = run_rung(&sc, out)?;
+        let dx_mm = sc.bodies[0].spacing * 1e3;
+        rows.push(RungResult::new(
+            id,
+            &format!("{what} (dx {dx_mm:.2} mm): end time reached"),
+            res.final_time,
+            15e-6,
+            1e-12,
+            "s",
+            Check::Within,
+        ));
+        rows.push(RungResult::new(
+            id,
+            &format!("{what}: relative energy drift"),
+            res.energy_drift().abs(),
+            0.0,
+            1e-3,
+            "-",
+            Check::AtMost,
+        ));
+        for (name, unit) in [
+            ("cloud_length", "m"),
+            ("cloud_width", "m"),
+            ("hole_diameter", "m"),
+            ("max_temperature", "K"),
+        ] {
+            let v = res.measure(name).unwrap_or(f64::NAN);
+            rows.push(RungResult::new(
+                id,
+                &format!("{what}: {name} at 15 us"),
+                v,
+                0.0,
+                0.0,
+                unit,
+                Check::Report,
+            ));
+        }
+    }
     Ok(rows)
 }

@@ -88,5 +88,10 @@ pub(super) fn all() -> Vec<Rung> {
                 "aluminium sphere on a plate at 6180 m/s, 3D quarter model: cloud and hole",
             run: super::hvi::sphere_3d,
         },
+        Rung {
+            id: "hvi-steel-on-al",
+            description: "4340 steel projectile on an aluminium plate at 6 km/s, plane strain and 3D: runs balanced",
+            run: super::hvi::steel_on_aluminium,
+        },
     ]
 }
