@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, OnceLock};
 
 pub const MAGIC: &[u8; 8] = b"STRIKECK";
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 const HEADER: usize = 8 + 4 + 8 + 8;
 
 pub use crate::codec::fnv1a64;
@@ -201,6 +201,11 @@ pub struct RunState {
     pub next_checkpoint_time: f64,
     /// globals at t = 0 (energy drift)
     pub initial: Globals,
+    /// FNV-1a 64 of `scenario_physics`
+    pub scenario_hash: u64,
+    /// the physics-relevant part of the scenario (all but `[output]`, `name`, `description`)
+    /// as normalised JSON (`scenario::physics_json`), so that a restart names what differs
+    pub scenario_physics: String,
 }
 
 impl RunState {
@@ -226,6 +231,8 @@ impl RunState {
         let g = &self.initial;
         e.f64s(&[g.kinetic, g.internal, g.wall_work, g.contact_work]);
         e.f64s(&g.momentum);
+        e.u64(self.scenario_hash);
+        e.str(&self.scenario_physics);
         e.0
     }
 
@@ -261,6 +268,8 @@ impl RunState {
             contact_work: d.f64()?,
             momentum: [d.f64()?, d.f64()?, d.f64()?],
         };
+        s.scenario_hash = d.u64()?;
+        s.scenario_physics = d.str()?;
         d.done()?;
         Ok(s)
     }
@@ -369,6 +378,8 @@ mod tests {
                 contact_work: -0.25,
                 momentum: [1.0, -2.0, 0.5],
             },
+            scenario_hash: 0x1234_5678_9abc_def0,
+            scenario_physics: "{\"geometry\":\"1d\"}".into(),
         };
         let b = s.encode();
         let d = RunState::decode(&b).unwrap();
@@ -377,6 +388,8 @@ mod tests {
         assert_eq!(d.measure_history[0].1[1], 0.1 + 0.2);
         assert_eq!(d.initial, s.initial);
         assert_eq!((d.history_bytes, d.checkpoint), (1234, 4));
+        assert_eq!(d.scenario_hash, s.scenario_hash);
+        assert_eq!(d.scenario_physics, s.scenario_physics);
         assert!(RunState::decode(&b[..b.len() - 1]).is_err());
         assert!(RunState::decode(&[]).is_err());
     }

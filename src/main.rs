@@ -200,7 +200,7 @@ fn main() -> ExitCode {
             }
             Some(n) => match material::library::find(&n) {
                 Some(m) => {
-                    println!("{}", toml::to_string_pretty(&m).unwrap_or_default());
+                    print!("{}", material::library::table_text(&m));
                     ExitCode::SUCCESS
                 }
                 None => {

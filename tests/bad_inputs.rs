@@ -99,6 +99,11 @@ fn cases() -> Vec<Case> {
             "body[0].shape.file",
         ),
         t(
+            "particle CSV with two particles at one position",
+            format!("{h}[[body]]\nname = \"a\"\nmaterial = \"steel\"\nspacing = 1e-3\nshape = {{ type = \"csv\", file = \"dup.csv\" }} # <-\n"),
+            "body[0].shape.file",
+        ),
+        t(
             "missing CSV file",
             format!("{h}[[body]]\nname = \"a\"\nmaterial = \"steel\"\nspacing = 1e-3\nshape = {{ type = \"csv\", file = \"nowhere.csv\" }} # <-\n"),
             "body[0].shape.file",
@@ -183,6 +188,11 @@ fn scratch(tag: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     std::fs::write(d.join("bad.csv"), "x,y\n0.0,0.0\n1.0,oops\n").unwrap();
+    std::fs::write(
+        d.join("dup.csv"),
+        "x,y\n0.0,0.0\n1e-3,0.0\n2e-3,0.0\n1e-3,1e-12\n",
+    )
+    .unwrap();
     d
 }
 
@@ -263,4 +273,27 @@ fn bad_restart_checkpoint_exits_2() {
             "{err}"
         );
     }
+}
+
+#[test]
+fn coincident_csv_particles_are_refused_naming_body_and_particles() {
+    let dir = scratch("coincident");
+    let file = dir.join("dup.toml");
+    std::fs::write(
+        &file,
+        format!("{HEAD}[[body]]\nname = \"plate\"\nmaterial = \"steel\"\nspacing = 1e-3\nshape = {{ type = \"csv\", file = \"dup.csv\" }}\n"),
+    )
+    .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_strike"))
+        .arg("check")
+        .arg(&file)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("body 'plate'"), "{err}");
+    assert!(
+        err.contains("coincident") && err.contains("#1") && err.contains("#3"),
+        "{err}"
+    );
 }

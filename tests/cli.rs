@@ -187,3 +187,23 @@ fn bench_takes_a_timed_window() {
         "{out}"
     );
 }
+
+#[test]
+fn materials_name_prints_a_table_with_units_and_sources() {
+    let o = strike().args(["materials", "4340-steel"]).output().unwrap();
+    assert!(o.status.success());
+    let s = String::from_utf8(o.stdout).unwrap();
+    let header = s
+        .lines()
+        .find(|l| l.starts_with("parameter"))
+        .unwrap_or_else(|| panic!("no header in\n{s}"));
+    for w in ["value", "unit", "source"] {
+        assert!(header.contains(w), "{header}");
+    }
+    let rho0 = s
+        .lines()
+        .find(|l| l.starts_with("rho0 "))
+        .unwrap_or_else(|| panic!("no rho0 row in\n{s}"));
+    assert!(rho0.contains("7830") && rho0.contains("kg/m^3") && rho0.contains("Steinberg"));
+    assert!(!s.contains("sources"), "raw dump:\n{s}");
+}

@@ -288,3 +288,67 @@ fn sigterm_checkpoints_exits_130_and_restart_finishes() {
         );
     }
 }
+
+/// A checkpoint of a 200 m/s run restarted under a 900 m/s file is refused (exit 2, naming the
+/// velocity key); a change of the output settings alone is accepted.
+#[test]
+fn restart_under_another_scenario_is_refused_output_changes_are_not() {
+    let d = tmp("other-scenario");
+    let slow = IMPACT.replace("-800.0", "-200.0");
+    let opts = |o: &Path| RunOptions {
+        out_dir: Some(o.to_path_buf()),
+        write: true,
+        ..Default::default()
+    };
+    let stop = RunControl {
+        stop_after_steps: Some(30),
+        ..Default::default()
+    };
+    let a = d.join("a");
+    let latest = match run::run_with(&scenario(&slow), &opts(&a), &stop) {
+        Err(RunError::Interrupted(p)) => p,
+        other => panic!("not interrupted: {:?}", other.map(|r| r.steps)),
+    };
+    // through the command line: exit 2, the message names the key
+    let fast = d.join("fast.toml");
+    std::fs::write(&fast, IMPACT.replace("-800.0", "-900.0")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_strike"))
+        .arg("run")
+        .arg(&fast)
+        .args(["--quiet", "--out"])
+        .arg(d.join("fast-out"))
+        .arg("--restart")
+        .arg(&latest)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("body[1].velocity"), "{err}");
+    assert!(err.contains("-200") && err.contains("-900"), "{err}");
+    // another material is named too
+    let e = run::run_with(
+        &scenario(&slow.replace("\"steel\"", "\"4340-steel\"")),
+        &opts(&d.join("m")),
+        &RunControl {
+            restart: Some(latest.clone()),
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    assert!(e.to_string().contains("body[1].material"), "{e}");
+    // only [output] (and the name) changed: accepted, runs to the end
+    let relabelled = slow
+        .replace("name = \"impact\"", "name = \"impact-again\"")
+        .replace("history_every = 3", "history_every = 4");
+    let r = run::run_with(
+        &scenario(&relabelled),
+        &opts(&a),
+        &RunControl {
+            restart: Some(latest),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(r.final_time >= 2e-6 * (1.0 - 1e-12));
+}

@@ -368,6 +368,71 @@ pub fn find(name: &str) -> Option<Material> {
         .find(|m| m.name.eq_ignore_ascii_case(name))
 }
 
+/// The unit of a material parameter, by its last key ("-" for dimensionless or a name).
+pub fn unit(param: &str) -> &'static str {
+    match param.rsplit('.').next().unwrap_or(param) {
+        "rho0" => "kg/m^3",
+        "c0" => "m/s",
+        "shear_modulus" | "y0" | "a" | "b" => "Pa",
+        "t_room" | "t_melt" => "K",
+        "epsdot0" => "1/s",
+        "cv" => "J/(kg K)",
+        _ => "-",
+    }
+}
+
+/// One row per parameter of `m`: (parameter, value, unit, source), in the order rho0, eos,
+/// shear_modulus, strength, thermal (a model's `type` first within its table); a parameter
+/// without a source entry has the source "-".
+pub fn table(m: &Material) -> Vec<[String; 4]> {
+    let v = serde_json::to_value(m).unwrap_or_default();
+    let mut rows = Vec::new();
+    let source = |p: &str| {
+        m.sources
+            .iter()
+            .find(|(k, _)| k == p)
+            .map_or_else(|| "-".to_string(), |(_, s)| s.clone())
+    };
+    let text = |x: &serde_json::Value| match x {
+        serde_json::Value::String(s) => s.clone(),
+        serde_json::Value::Number(n) => match n.as_f64() {
+            Some(f) if f != 0.0 && !(1e-3..1e5).contains(&f.abs()) => format!("{f:e}"),
+            _ => n.to_string(),
+        },
+        other => other.to_string(),
+    };
+    for top in ["rho0", "eos", "shear_modulus", "strength", "thermal"] {
+        match v.get(top) {
+            Some(serde_json::Value::Object(t)) => {
+                let mut keys: Vec<&String> = t.keys().collect();
+                keys.sort_by_key(|k| (k.as_str() != "type", k.as_str()));
+                for k in keys {
+                    let p = format!("{top}.{k}");
+                    rows.push([p.clone(), text(&t[k]), unit(&p).into(), source(&p)]);
+                }
+            }
+            Some(x) => rows.push([top.into(), text(x), unit(top).into(), source(top)]),
+            None => {}
+        }
+    }
+    rows
+}
+
+/// `table` as aligned text under a header: parameter, value, unit, source.
+pub fn table_text(m: &Material) -> String {
+    let mut rows = vec![["parameter", "value", "unit", "source"].map(String::from)];
+    rows.extend(table(m));
+    let w = |i: usize| rows.iter().map(|r| r[i].chars().count()).max().unwrap_or(0);
+    let (w0, w1, w2) = (w(0), w(1), w(2));
+    let mut out = format!("material {}\n", m.name);
+    for r in &rows {
+        let line = format!("{:<w0$}  {:>w1$}  {:<w2$}  {}", r[0], r[1], r[2], r[3]);
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -407,6 +472,20 @@ mod tests {
             let names = all.iter().filter(|o| o.name == m.name).count();
             assert_eq!(names, 1);
         }
+    }
+
+    #[test]
+    fn table_has_units_and_sources() {
+        let rows = table(&find("4340-steel").unwrap());
+        let row = |p: &str| rows.iter().find(|r| r[0] == p).unwrap().clone();
+        assert_eq!(row("rho0")[1], "7830.0");
+        assert_eq!(row("rho0")[2], "kg/m^3");
+        assert!(row("rho0")[3].contains("Steinberg"));
+        assert_eq!(row("strength.type")[1], "johnson-cook");
+        assert_eq!(row("strength.epsdot0")[2], "1/s");
+        assert_eq!(row("thermal.chi")[3], "-");
+        assert_eq!(row("shear_modulus")[1], "7.75e10");
+        assert_eq!(row("shear_modulus")[2], "Pa");
     }
 
     #[test]

@@ -122,12 +122,23 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
     run_with(sc, opts, &RunControl::default())
 }
 
-/// Read a checkpoint of the run driver into `sim`; its run state.
-fn restore(sim: &mut dyn Simulation, path: &Path) -> Result<RunState, RunError> {
+/// Read a checkpoint of the run driver into `sim`; its run state. Refused when the checkpoint
+/// was written under a scenario whose physics (all but `[output]`, `name`, `description`)
+/// differs from `sc`'s.
+fn restore(sim: &mut dyn Simulation, sc: &Scenario, path: &Path) -> Result<RunState, RunError> {
     let err = |e: String| RunError::Checkpoint(format!("{}: {e}", path.display()));
     let bytes = std::fs::read(path).map_err(|e| err(format!("cannot read: {e}")))?;
     let (_, run) = checkpoint::sections(&bytes).map_err(err)?;
     let state = RunState::decode(run).map_err(err)?;
+    let physics = sc.physics_json();
+    if state.scenario_hash != checkpoint::fnv1a64(physics.as_bytes()) {
+        let what = scenario::physics_difference(&state.scenario_physics, &physics)
+            .unwrap_or_else(|| "the recorded scenario hash".into());
+        return Err(err(format!(
+            "was written under another scenario ({what}); a restart may change only \
+             [output], name and description"
+        )));
+    }
     sim.load_checkpoint(&bytes).map_err(err)?;
     Ok(state)
 }
@@ -140,8 +151,10 @@ pub fn run_with(sc: &Scenario, opts: &RunOptions, ctl: &RunControl) -> Result<Ru
     let end = sc.solver.end_time;
     let out_dir = opts.out_dir.clone().unwrap_or_else(|| sc.output_dir());
     let write = opts.write;
+    let physics = sc.physics_json();
+    let scenario_hash = checkpoint::fnv1a64(physics.as_bytes());
     let restored = match &ctl.restart {
-        Some(p) => Some(restore(&mut *sim, p)?),
+        Some(p) => Some(restore(&mut *sim, sc, p)?),
         None => None,
     };
     if write {
@@ -335,6 +348,8 @@ pub fn run_with(sc: &Scenario, opts: &RunOptions, ctl: &RunControl) -> Result<Ru
                     checkpoint: ck_no + 1,
                     next_checkpoint_time: next_ck,
                     initial,
+                    scenario_hash,
+                    scenario_physics: physics.clone(),
                 };
                 let bytes = checkpoint::with_run_state(&sim.save_checkpoint(), &state.encode())
                     .map_err(RunError::Checkpoint)?;

@@ -78,6 +78,126 @@ pub fn parse(text: &str, origin: &Path) -> Result<Scenario, ScenarioError> {
     Ok(sc)
 }
 
+fn sort_keys(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(m) => {
+            let mut items: Vec<(String, serde_json::Value)> =
+                std::mem::take(m).into_iter().collect();
+            items.sort_by(|a, b| a.0.cmp(&b.0));
+            for (k, mut x) in items {
+                sort_keys(&mut x);
+                m.insert(k, x);
+            }
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(sort_keys),
+        _ => {}
+    }
+}
+
+/// The first key path (`body[1].velocity`) at which two `Scenario::physics_json` texts differ,
+/// with the value in each (`a` first); None when they are the same.
+pub fn physics_difference(a: &str, b: &str) -> Option<String> {
+    use serde_json::Value;
+    fn show(v: Option<&Value>) -> String {
+        v.map_or_else(|| "(absent)".into(), |v| v.to_string())
+    }
+    fn walk(path: &str, a: Option<&Value>, b: Option<&Value>) -> Option<String> {
+        let join = |k: &str| {
+            if path.is_empty() {
+                k.to_string()
+            } else {
+                format!("{path}.{k}")
+            }
+        };
+        match (a, b) {
+            (Some(Value::Object(x)), Some(Value::Object(y))) => {
+                let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+                keys.sort();
+                keys.dedup();
+                keys.into_iter()
+                    .find_map(|k| walk(&join(k), x.get(k), y.get(k)))
+            }
+            (Some(Value::Array(x)), Some(Value::Array(y))) if x.len() == y.len() => x
+                .iter()
+                .zip(y)
+                .enumerate()
+                .find_map(|(i, (p, q))| walk(&format!("{path}[{i}]"), Some(p), Some(q))),
+            _ if a == b => None,
+            _ => Some(format!(
+                "{}: {} in the checkpoint, {} in the scenario",
+                if path.is_empty() {
+                    "(the whole scenario)"
+                } else {
+                    path
+                },
+                show(a),
+                show(b)
+            )),
+        }
+    }
+    match (
+        serde_json::from_str::<Value>(a),
+        serde_json::from_str::<Value>(b),
+    ) {
+        (Ok(x), Ok(y)) => walk("", Some(&x), Some(&y)),
+        _ if a == b => None,
+        _ => Some("the recorded scenario cannot be read".into()),
+    }
+}
+
+/// The first pair (i < j, smallest i, then smallest j) of seeds closer than `tol` in the first
+/// `d` coordinates; O(N log N): the seeds sorted by cells of size `tol`, each looked up in the
+/// 3^d cells around it.
+fn coincident(seeds: &[Seed], d: usize, tol: f64) -> Option<(usize, usize)> {
+    if seeds.len() < 2 || !(tol > 0.0) {
+        return None;
+    }
+    let cell = |x: &[f64; 3]| -> [i64; 3] {
+        let mut c = [0i64; 3];
+        for a in 0..d {
+            c[a] = (x[a] / tol).floor() as i64;
+        }
+        c
+    };
+    let mut keys: Vec<([i64; 3], usize)> = seeds
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (cell(&s.x), i))
+        .collect();
+    keys.sort_unstable();
+    let r = |a: usize| if a < d { -1i64..=1 } else { 0..=0 };
+    let mut best: Option<(usize, usize)> = None;
+    for (i, s) in seeds.iter().enumerate() {
+        if best.is_some_and(|(bi, _)| bi < i) {
+            break;
+        }
+        let c = cell(&s.x);
+        for dz in r(2) {
+            for dy in r(1) {
+                for dx in r(0) {
+                    let n = [
+                        c[0].saturating_add(dx),
+                        c[1].saturating_add(dy),
+                        c[2].saturating_add(dz),
+                    ];
+                    let lo = keys.partition_point(|(k, _)| *k < n);
+                    for &(_, j) in keys[lo..].iter().take_while(|(k, _)| *k == n) {
+                        if j <= i {
+                            continue;
+                        }
+                        let q = &seeds[j].x;
+                        let dist2: f64 = (0..d).map(|a| (q[a] - s.x[a]).powi(2)).sum();
+                        if dist2 < tol * tol && best.map_or(true, |b| (i, j) < b) {
+                            best = Some((i, j));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
 /// Most snapshots or checkpoints a scenario may ask for.
 const MAX_OUTPUTS: f64 = 1e5;
 
@@ -108,6 +228,20 @@ impl Scenario {
             .dir
             .clone()
             .unwrap_or_else(|| Path::new("out").join(&self.name))
+    }
+
+    /// The physics-relevant part of the scenario, everything but `[output]`, `name` and
+    /// `description`, as compact JSON with sorted keys: what a checkpoint records so that a
+    /// restart under another scenario is refused (`physics_difference`).
+    pub fn physics_json(&self) -> String {
+        let mut v = serde_json::to_value(self).unwrap_or_default();
+        if let serde_json::Value::Object(m) = &mut v {
+            for k in ["output", "name", "description"] {
+                m.remove(k);
+            }
+        }
+        sort_keys(&mut v);
+        v.to_string()
     }
 
     /// Names of every material a body may use: inline ones, then the library.
@@ -747,6 +881,24 @@ impl Scenario {
                 };
                 self.error(key, e)
             })?;
+            if let Some((p, q)) = coincident(&seeds, d, 1e-6 * b.spacing) {
+                let key = if matches!(b.shape, Shape::Csv { .. }) {
+                    k("shape.file")
+                } else {
+                    k("shape")
+                };
+                return Err(self.error(
+                    key,
+                    format!(
+                        "body '{}' (body[{i}]) has coincident particles: #{p} at {:?} and #{q} \
+                         at {:?} (closer than 1e-6 of the spacing; numbered from 0 in the \
+                         order of the shape or file)",
+                        b.name,
+                        &seeds[p].x[..d],
+                        &seeds[q].x[..d]
+                    ),
+                ));
+            }
             if axi {
                 if let Shape::Circle { center, .. } = &b.shape {
                     if center[0] == 0.0 {
@@ -957,6 +1109,53 @@ material = "ofhc-copper"
 spacing = 1e-3
 shape = { type = "rectangle", min = [0.0, 0.0], max = [4e-3, 1e-2] }
 "#;
+
+    #[test]
+    fn coincident_finds_the_first_close_pair_across_cells() {
+        let at = |x: f64, y: f64| Seed {
+            x: [x, y, 0.0],
+            v: [0.0; 3],
+            volume: 1.0,
+            density: None,
+        };
+        let tol = 1e-9;
+        let mut seeds: Vec<Seed> = (0..1000).map(|i| at(i as f64 * 1e-3, 0.0)).collect();
+        assert_eq!(coincident(&seeds, 2, tol), None);
+        // straddling a cell boundary, 0.4 tol apart
+        seeds.push(at(5e-3 + 0.2 * tol, 0.0));
+        seeds.push(at(7e-3, 0.3 * tol));
+        assert_eq!(coincident(&seeds, 2, tol), Some((5, 1000)));
+        // the third coordinate is ignored in 2D
+        let flat = vec![
+            at(0.0, 0.0),
+            Seed {
+                x: [0.0, 0.0, 1.0],
+                ..at(0.0, 0.0)
+            },
+        ];
+        assert_eq!(coincident(&flat, 2, tol), Some((0, 1)));
+        assert_eq!(coincident(&flat, 3, tol), None);
+    }
+
+    #[test]
+    fn physics_ignores_output_and_names_the_first_difference() {
+        let sc = |t: &str| parse(t, Path::new("a.toml")).unwrap();
+        let a = sc(&format!("{HEAD}{BAR}"));
+        let b = sc(&format!(
+            "name = \"other\"\ndescription = \"x\"\n{HEAD}[output]\ninterval = 1e-6\n{BAR}"
+        ));
+        assert_eq!(a.physics_json(), b.physics_json());
+        assert_eq!(
+            physics_difference(&a.physics_json(), &b.physics_json()),
+            None
+        );
+        let c = sc(&format!("{HEAD}{BAR}velocity = [0.0, -200.0]\n"));
+        let d = physics_difference(&c.physics_json(), &a.physics_json()).unwrap();
+        assert!(d.starts_with("body[0].velocity: "), "{d}");
+        let e = sc(&format!("{}{BAR}", HEAD.replace("1e-5", "2e-5")));
+        let d = physics_difference(&a.physics_json(), &e.physics_json()).unwrap();
+        assert!(d.starts_with("solver.end_time: "), "{d}");
+    }
 
     /// Each case: (label, text, expected key); the expected line is the one marked `# <-`
     /// (none marked: no line).
