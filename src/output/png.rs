@@ -589,7 +589,9 @@ fn colour_bar(area: &Area, c: &Ctx, yr: std::ops::Range<i32>, f: f64) -> Result<
         .draw()
         .map_err(plot_err)?;
     let span = hi - lo;
-    let fy = |v: &f64| fmt_tick(*v, span);
+    // a gap between each tick mark and its label (plotters sets a label as far from its tick's
+    // end as the tick is long, so the mark read as part of the number: 5000 as '.5000')
+    let fy = |v: &f64| format!("  {}", fmt_tick(*v, span));
     chart
         .configure_secondary_axes()
         .x_labels(0)
