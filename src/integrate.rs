@@ -83,7 +83,8 @@ impl Vote {
     }
 }
 
-/// `particle_dt` and which of its two criteria set it.
+/// The step one particle allows, C_cfl h/(c + |v| + viscous speed) or 0.25 sqrt(h/|a|), and
+/// which of the two set it.
 #[inline]
 pub fn particle_vote(
     lim: &StepLimits,
@@ -110,13 +111,7 @@ pub fn particle_vote(
 /// 0.6 (alpha c + beta mu_max)), and the force criterion 0.25 sqrt(h/|a|).
 #[inline]
 pub fn particle_dt(lim: &StepLimits, h: f64, c: f64, speed: f64, acc: f64, visc_speed: f64) -> f64 {
-    let cfl = lim.cfl * h / (c + speed + visc_speed);
-    let force = if acc > 0.0 {
-        0.25 * (h / acc).sqrt()
-    } else {
-        f64::INFINITY
-    };
-    cfl.min(force)
+    particle_vote(lim, h, c, speed, acc, visc_speed).0
 }
 
 /// The half-step values v, rho, e and S (at n - 1/2) kept through a step.

@@ -424,7 +424,6 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             self.nl = same;
             self.cross = cross;
         }
-        let n = self.ps.n;
         self.rebuilds += 1;
         self.lists_valid = skin > 0.0;
         if skin > 0.0 {

@@ -9,7 +9,7 @@
 //! the finest row is reported in both. The max temperature does not converge (it is the peak at
 //! the corner of the impact face): it is only a regression check in the quick form.
 
-use super::common::{load, run_rung};
+use super::common::{energy_drift_row, load, run_rung};
 use super::{Check, RungResult};
 use std::path::Path;
 
@@ -146,14 +146,11 @@ pub(crate) fn armco(quick: bool, out: Option<&Path>) -> Result<Vec<RungResult>, 
             rows.push(RungResult::new(id, f, v, r, 0.0, u, Check::Report));
         }
     }
-    rows.push(RungResult::new(
+    rows.push(energy_drift_row(
         id,
         "relative energy drift (with wall work)",
-        res.energy_drift().abs(),
-        0.0,
+        &res,
         1e-3,
-        "-",
-        Check::AtMost,
     ));
     Ok(rows)
 }

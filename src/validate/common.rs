@@ -123,3 +123,22 @@ pub(super) fn check_material(
         ))
     }
 }
+
+/// The row "relative energy drift" of a run (kinetic + internal - wall work, against t = 0):
+/// |drift| at most `tol`.
+pub(super) fn energy_drift_row(
+    id: &str,
+    figure: &str,
+    res: &RunResult,
+    tol: f64,
+) -> super::RungResult {
+    super::RungResult::new(
+        id,
+        figure,
+        res.energy_drift().abs(),
+        0.0,
+        tol,
+        "-",
+        super::Check::AtMost,
+    )
+}

@@ -5,7 +5,7 @@
 //! tolerances of the convergence table in docs/validation.md; the gap to the experiment (a
 //! sphere: cloud length/width about 1.39, hole about 3.1 cm) is reported, not judged.
 
-use super::common::{load, run_rung};
+use super::common::{energy_drift_row, load, run_rung};
 use super::{Check, RungResult};
 use std::path::Path;
 
@@ -108,15 +108,7 @@ fn impact_rung(
         "m",
         Check::Report,
     ));
-    rows.push(RungResult::new(
-        id,
-        "relative energy drift",
-        res.energy_drift().abs(),
-        0.0,
-        1e-2,
-        "-",
-        Check::AtMost,
-    ));
+    rows.push(energy_drift_row(id, "relative energy drift", &res, 1e-2));
     Ok((rows, ratio))
 }
 
@@ -200,14 +192,11 @@ pub(super) fn steel_on_aluminium(
             "s",
             Check::Within,
         ));
-        rows.push(RungResult::new(
+        rows.push(energy_drift_row(
             id,
             &format!("{what}: relative energy drift"),
-            res.energy_drift().abs(),
-            0.0,
+            &res,
             1e-3,
-            "-",
-            Check::AtMost,
         ));
         for (name, unit) in [
             ("cloud_length", "m"),

@@ -1,7 +1,7 @@
 //! Rungs `taylor-42crmo4-rz` and `taylor-42crmo4-3d`: the 42CrMo4 Taylor bar, axisymmetric and
 //! as a 3D quarter model, against finite elements (validation.md row 11).
 
-use super::common::{load, run_rung};
+use super::common::{energy_drift_row, load, run_rung};
 use super::taylor::{self, taylor_figures};
 use super::{Check, RungResult};
 use std::path::Path;
@@ -137,15 +137,7 @@ fn taylor_42crmo4_rung(
             "K",
             Check::Report,
         ),
-        RungResult::new(
-            id,
-            "relative energy drift",
-            res.energy_drift().abs(),
-            0.0,
-            1e-2,
-            "-",
-            Check::AtMost,
-        ),
+        energy_drift_row(id, "relative energy drift", &res, 1e-2),
     ]);
     rows.extend(taylor::summary_rows(id, &sc, &res, 6.4e-3)?);
     Ok(rows)

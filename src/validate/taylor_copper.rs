@@ -1,7 +1,7 @@
 //! Rung `taylor-copper-rz`: the OFHC copper Taylor bar, axisymmetric, against the Johnson-Cook
 //! band and the experiment (final length and face diameter reported).
 
-use super::common::{load, run_rung};
+use super::common::{energy_drift_row, load, run_rung};
 use super::taylor::{self, taylor_figures};
 use super::{Check, RungResult};
 use std::path::Path;
@@ -66,15 +66,7 @@ pub(super) fn taylor_copper(quick: bool, out: Option<&Path>) -> Result<Vec<RungR
         ),
         RungResult::new(id, "max plastic strain", eps, 0.0, 0.0, "-", Check::Report),
         RungResult::new(id, "max temperature", t, 0.0, 0.0, "K", Check::Report),
-        RungResult::new(
-            id,
-            "relative energy drift",
-            res.energy_drift().abs(),
-            0.0,
-            1e-2,
-            "-",
-            Check::AtMost,
-        ),
+        energy_drift_row(id, "relative energy drift", &res, 1e-2),
     ]);
     rows.extend(taylor::summary_rows(id, &sc, &res, d0)?);
     Ok(rows)
