@@ -1,8 +1,9 @@
 //! The identical-results test of the domain decomposition: `mpirun -np N strike run` for
 //! N = 1, 2, 3 (oversubscribed on a small machine) on a plane-strain and a 3D scenario with
 //! walls, symmetry planes and contact must give the threaded single-process run's snapshots bit
-//! for bit, and the same history and summary figures. Needs `--features mpi` and an MPI
-//! launcher (`MPIRUN`, default `mpirun`).
+//! for bit (the union of the processes' pieces, put in id order, against the single .vtu), and
+//! the same history and summary figures. Needs `--features mpi` and an MPI launcher (`MPIRUN`,
+//! default `mpirun`).
 #![cfg(feature = "mpi")]
 
 use std::path::{Path, PathBuf};
@@ -75,6 +76,168 @@ fn files(dir: &Path, ext: &str) -> Vec<PathBuf> {
     v
 }
 
+/// One .vtu file's arrays (raw base64 encoding): name -> (payload bytes), and the points.
+struct Vtu {
+    points: usize,
+    arrays: Vec<(String, Vec<u8>)>,
+}
+
+fn b64(s: &str) -> Vec<u8> {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let val = |c: u8| A.iter().position(|&b| b == c).expect("base64") as u32;
+    let s: Vec<u8> = s.bytes().filter(|c| !c.is_ascii_whitespace()).collect();
+    let mut out = Vec::new();
+    for c in s.chunks(4) {
+        let pad = c.iter().filter(|&&b| b == b'=').count();
+        let n = c
+            .iter()
+            .fold(0u32, |n, &b| n << 6 | if b == b'=' { 0 } else { val(b) });
+        out.extend_from_slice(&[(n >> 16) as u8, (n >> 8) as u8, n as u8][..3 - pad]);
+    }
+    out
+}
+
+fn read_vtu(p: &Path) -> Vtu {
+    let x = std::fs::read_to_string(p).unwrap();
+    assert!(!x.contains("compressor"), "{}: compressed", p.display());
+    let points = x
+        .split("NumberOfPoints=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{}: no NumberOfPoints", p.display()));
+    let mut arrays = Vec::new();
+    for part in x.split("<DataArray ").skip(1) {
+        let name = part
+            .split("Name=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        let body = &part[part.find('>').unwrap() + 1..part.find("</DataArray>").unwrap()];
+        let raw = b64(body.trim());
+        let len = u64::from_le_bytes(raw[..8].try_into().unwrap()) as usize;
+        assert_eq!(len, raw.len() - 8, "{}: {name}", p.display());
+        arrays.push((name.to_string(), raw[8..].to_vec()));
+    }
+    Vtu { points, arrays }
+}
+
+/// The point-wise arrays of a snapshot (points and point data; not the cells, which number
+/// the points of a file), and the field data as they are.
+fn array<'a>(v: &'a Vtu, name: &str) -> &'a [u8] {
+    &v.arrays.iter().find(|(n, _)| n == name).unwrap().1
+}
+
+/// The union of the pieces that `pvtu` lists, in id order, as one file's arrays; checks the
+/// .pvtu's array list against the pieces' and that the ids are those of `n` particles.
+fn union_of_pieces(pvtu: &Path, np: usize) -> Vtu {
+    let x = std::fs::read_to_string(pvtu).unwrap();
+    assert!(x.contains("<VTKFile type=\"PUnstructuredGrid\""), "{x}");
+    let sources: Vec<&str> = x
+        .split("<Piece Source=\"")
+        .skip(1)
+        .map(|r| r.split('"').next().unwrap())
+        .collect();
+    assert_eq!(sources.len(), np, "{}", pvtu.display());
+    let declared: Vec<&str> = x
+        .split("<PDataArray ")
+        .skip(1)
+        .map(|r| {
+            r.split("Name=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap()
+        })
+        .collect();
+    let dir = pvtu.parent().unwrap();
+    let pieces: Vec<Vtu> = sources.iter().map(|s| read_vtu(&dir.join(s))).collect();
+    let pointwise = |v: &Vtu| -> Vec<String> {
+        v.arrays
+            .iter()
+            .map(|(n, _)| n.clone())
+            .filter(|n| !["TIME", "CYCLE", "connectivity", "offsets", "types"].contains(&&n[..]))
+            .collect()
+    };
+    for p in &pieces {
+        assert_eq!(pointwise(p), declared, "{}: arrays", pvtu.display());
+    }
+    // (id, piece, row)
+    let mut rows: Vec<(i64, usize, usize)> = Vec::new();
+    for (k, p) in pieces.iter().enumerate() {
+        for (r, c) in array(p, "id").chunks_exact(8).enumerate() {
+            rows.push((i64::from_le_bytes(c.try_into().unwrap()), k, r));
+        }
+        assert_eq!(array(p, "id").len(), 8 * p.points);
+    }
+    rows.sort_unstable();
+    let n = rows.len();
+    assert!(
+        rows.iter().enumerate().all(|(i, r)| r.0 == i as i64),
+        "{}: the pieces' ids are not each particle once",
+        pvtu.display()
+    );
+    let mut arrays = Vec::new();
+    for name in pointwise(&pieces[0]) {
+        let width = array(&pieces[0], &name).len() / pieces[0].points.max(1);
+        let mut out = Vec::with_capacity(n * width);
+        for &(_, k, r) in &rows {
+            let a = array(&pieces[k], &name);
+            let w = a.len() / pieces[k].points;
+            assert_eq!(w, width, "{name}");
+            out.extend_from_slice(&a[r * w..(r + 1) * w]);
+        }
+        arrays.push((name, out));
+    }
+    for f in ["TIME", "CYCLE"] {
+        for p in &pieces {
+            assert_eq!(array(p, f), array(&pieces[0], f), "{}: {f}", pvtu.display());
+        }
+        arrays.push((f.to_string(), array(&pieces[0], f).to_vec()));
+    }
+    Vtu { points: n, arrays }
+}
+
+/// The single-process snapshot `want` and the processes' `pvtu` hold the same particles with
+/// the same bits in every field (and the same time and step).
+fn same_snapshot(want: &Path, pvtu: &Path, np: usize) {
+    let a = read_vtu(want);
+    let b = union_of_pieces(pvtu, np);
+    assert_eq!(a.points, b.points, "{}", pvtu.display());
+    let names: Vec<&String> = a
+        .arrays
+        .iter()
+        .map(|(n, _)| n)
+        .filter(|n| !["connectivity", "offsets", "types"].contains(&&n[..]))
+        .collect();
+    let mut got: Vec<&String> = b
+        .arrays
+        .iter()
+        .map(|(n, _)| n)
+        .filter(|n| *n != "id")
+        .collect();
+    let mut sorted = names.clone();
+    sorted.sort();
+    got.sort();
+    assert_eq!(sorted, got, "{}: fields", pvtu.display());
+    for n in names {
+        assert!(
+            array(&a, n) == array(&b, n),
+            "{}: field {n} differs from {}",
+            pvtu.display(),
+            want.display()
+        );
+    }
+}
+
+/// The .pvtu of a single-process snapshot file in `dir`.
+fn pvtu_of(dir: &Path, vtu: &Path) -> PathBuf {
+    dir.join(vtu.file_name().unwrap()).with_extension("pvtu")
+}
+
 /// The summary without the figures of the machine (wall time, rate, threads, memory).
 fn summary_figures(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
@@ -110,11 +273,20 @@ fn identical_on_any_rank_count(name: &str) {
             1,
             "np {np}: launcher/library mismatch?\n{text}"
         );
+        assert!(
+            files(&out, "vtu").is_empty(),
+            "{name}: np {np}: a whole .vtu"
+        );
         for s in &snaps {
-            let got = out.join(s.file_name().unwrap());
-            let (a, b) = (std::fs::read(s).unwrap(), std::fs::read(&got).unwrap());
-            assert!(a == b, "{name}: np {np}: {} differs", got.display());
+            same_snapshot(s, &pvtu_of(&out, s), np);
         }
+        // the series: the same times, each pointing at the .pvtu
+        let pvd = |d: &Path| std::fs::read_to_string(files(d, "pvd").pop().unwrap()).unwrap();
+        assert_eq!(
+            pvd(&reference).replace(".vtu\"", ".pvtu\""),
+            pvd(&out),
+            "{name}: np {np}: the .pvd series"
+        );
         let (a, b) = (
             std::fs::read(reference.join("history.csv")).unwrap(),
             std::fs::read(out.join("history.csv")).unwrap(),
@@ -224,8 +396,13 @@ fn restart_on_the_same_process_count() {
             }
         }
     }
-    for v in files(&again, "vtu") {
+    for v in files(&again, "pvtu") {
         std::fs::remove_file(v).unwrap();
+    }
+    for sub in ["rank-0000", "rank-0001"] {
+        for v in files(&again.join(sub), "vtu") {
+            std::fs::remove_file(v).unwrap();
+        }
     }
     let launcher = std::env::var("MPIRUN").unwrap_or_else(|_| "mpirun".into());
     let o = Command::new(launcher)
@@ -245,12 +422,18 @@ fn restart_on_the_same_process_count() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let last = files(&full, "vtu").pop().unwrap();
+    let last = files(&full, "pvtu").pop().unwrap();
     let got = again.join(last.file_name().unwrap());
-    assert!(
-        std::fs::read(&last).unwrap() == std::fs::read(&got).unwrap(),
-        "{} differs after the restart",
-        got.display()
-    );
+    assert!(got.exists(), "no {} after the restart", got.display());
+    // every field of the union of the pieces, bit for bit
+    let (a, b) = (union_of_pieces(&last, 2), union_of_pieces(&got, 2));
+    assert_eq!(a.points, b.points);
+    for (n, v) in &a.arrays {
+        assert!(
+            v == array(&b, n),
+            "{}: {n} differs after the restart",
+            got.display()
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

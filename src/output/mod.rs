@@ -1,4 +1,5 @@
-//! Output of a run: VTU snapshots with a PVD series, CSV histories, PNG pictures, JSON
+//! Output of a run: VTU snapshots (or, over several processes, one piece per process and a PVTU)
+//! with a PVD series, CSV histories, PNG pictures, JSON
 //! summaries. Every file is written atomically (temporary file, then rename).
 
 pub mod atomic;
@@ -8,6 +9,7 @@ pub mod fragments;
 pub mod outline;
 pub mod png;
 pub mod pvd;
+pub mod pvtu;
 pub mod summary;
 pub mod timeseries;
 pub mod vtu;

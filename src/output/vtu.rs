@@ -164,6 +164,53 @@ pub fn write_vtu(path: &Path, frame: &Frame) -> io::Result<()> {
 
 /// [`write_vtu`] with a chosen encoding.
 pub fn write_vtu_with(path: &Path, frame: &Frame, enc: VtuEncoding) -> io::Result<()> {
+    write_any(path, frame, None, enc)
+}
+
+/// One process's piece of a decomposed snapshot (listed by a `.pvtu`, `super::pvtu`): the
+/// [`write_vtu_with`] file of its particles with one more point array, `id` (Int64, the
+/// particle's stable id), so that the pieces' union can be put back in the run's order.
+pub fn write_piece(path: &Path, frame: &Frame, ids: &[u32], enc: VtuEncoding) -> io::Result<()> {
+    if ids.len() != frame.len() {
+        return Err(with_path(
+            path,
+            io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!("{} ids for {} particles", ids.len(), frame.len()),
+            ),
+        ));
+    }
+    write_any(path, frame, Some(ids), enc)
+}
+
+/// The point arrays of a snapshot file, in file order: (VTK type, name, components).
+pub(crate) fn point_arrays(frame: &Frame, with_ids: bool) -> Vec<(&'static str, String, usize)> {
+    let mut a: Vec<(&'static str, String, usize)> = frame
+        .scalars
+        .iter()
+        .map(|(n, _)| ("Float64", n.clone(), 1))
+        .collect();
+    a.extend(frame.vectors.iter().map(|(n, _)| ("Float64", n.clone(), 3)));
+    a.push(("Int32", "body".into(), 1));
+    if with_ids {
+        a.push(("Int64", "id".into(), 1));
+    }
+    a
+}
+
+/// The `Scalars`/`Vectors` attributes of a PointData element (the first of each).
+pub(crate) fn active_attributes(frame: &Frame) -> String {
+    let mut attrs = String::new();
+    if let Some((s, _)) = frame.scalars.first() {
+        attrs.push_str(&format!(" Scalars=\"{}\"", xml_escape(s)));
+    }
+    if let Some((v, _)) = frame.vectors.first() {
+        attrs.push_str(&format!(" Vectors=\"{}\"", xml_escape(v)));
+    }
+    attrs
+}
+
+fn write_any(path: &Path, frame: &Frame, ids: Option<&[u32]>, enc: VtuEncoding) -> io::Result<()> {
     check(frame).map_err(|e| with_path(path, e))?;
     let compressor = match enc {
         VtuEncoding::Raw => "",
@@ -199,14 +246,7 @@ pub fn write_vtu_with(path: &Path, frame: &Frame, enc: VtuEncoding) -> io::Resul
             "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">"
         )?;
         let ind = "        ";
-        let mut attrs = String::new();
-        if let Some((s, _)) = frame.scalars.first() {
-            attrs.push_str(&format!(" Scalars=\"{}\"", xml_escape(s)));
-        }
-        if let Some((v, _)) = frame.vectors.first() {
-            attrs.push_str(&format!(" Vectors=\"{}\"", xml_escape(v)));
-        }
-        writeln!(w, "      <PointData{attrs}>")?;
+        writeln!(w, "      <PointData{}>", active_attributes(frame))?;
         for (name, v) in &frame.scalars {
             data_array(
                 w,
@@ -226,6 +266,10 @@ pub fn write_vtu_with(path: &Path, frame: &Frame, enc: VtuEncoding) -> io::Resul
             .flat_map(|i| (frame.body.get(i).copied().unwrap_or(0) as i32).to_le_bytes())
             .collect();
         data_array(w, enc, ind, "Int32", "body", 1, body)?;
+        if let Some(ids) = ids {
+            let b: Vec<u8> = ids.iter().flat_map(|&i| (i as i64).to_le_bytes()).collect();
+            data_array(w, enc, ind, "Int64", "id", 1, b)?;
+        }
         writeln!(w, "      </PointData>")?;
         writeln!(w, "      <Points>")?;
         let pts = f64_bytes(frame.positions.iter().flat_map(|p| p.iter().copied()));

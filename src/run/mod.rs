@@ -86,6 +86,8 @@ pub struct RunResult {
     pub measure_history: Vec<(f64, Vec<f64>)>,
     pub initial: Globals,
     pub last: Globals,
+    /// the final particles (over MPI processes without measurements, fragments or outlines to
+    /// make: this process's own, not gathered)
     pub final_frame: Frame,
     pub out_dir: Option<PathBuf>,
 }
@@ -182,8 +184,11 @@ pub fn run_with(sc: &Scenario, opts: &RunOptions, ctl: &RunControl) -> Result<Ru
     };
     if let (Some(w), None) = (out.as_mut(), &restored) {
         w.history(&*sim, &initial)?;
-        w.start(&mut sim.frame())?;
+        w.start(&*sim, &mut None)?;
     }
+    // over MPI processes the whole frame is gathered (onto every process) only for what needs
+    // it: measurements, pictures, fragments, outlines; snapshots are written in pieces
+    let decomposed = crate::domain::world().is_some();
     let progress = (opts.progress && ranks.0 == 0).then(Bar::new);
     let max_steps = sc.solver.max_steps.unwrap_or(u64::MAX);
     let mut stopped_early = None;
@@ -252,21 +257,34 @@ pub fn run_with(sc: &Scenario, opts: &RunOptions, ctl: &RunControl) -> Result<Ru
         if !is_snap && pics.is_empty() {
             continue;
         }
-        let mut frame = sim.frame();
-        let values = scenario::evaluate_all(&sc.measures, &frame, &result.measure_history);
-        result.measure_history.push((frame.time, values.clone()));
+        let whole = !decomposed || !sc.measures.is_empty() || !pics.is_empty();
+        let mut frame = whole.then(|| sim.frame());
+        let values = match &frame {
+            Some(f) => scenario::evaluate_all(&sc.measures, f, &result.measure_history),
+            None => Vec::new(),
+        };
+        result.measure_history.push((sim.time(), values.clone()));
         if let Some(w) = out.as_mut() {
             if is_snap {
-                w.snapshot(&mut frame)?;
-                w.measures(frame.time, &values)?;
+                w.snapshot(&*sim, &mut frame)?;
+                w.measures(sim.time(), &values)?;
             }
-            w.pictures(&frame, &pics)?;
+            if let Some(f) = frame.as_ref().filter(|_| !pics.is_empty()) {
+                w.pictures(f, &pics)?;
+            }
         }
     }
     if let Some(pb) = &progress {
         pb.finish();
     }
-    let mut frame = sim.frame();
+    let whole = !decomposed
+        || !sc.measures.is_empty()
+        || sc.output.fragments.is_some()
+        || sim.geometry() == "axisymmetric";
+    let mut frame = match sim.piece().filter(|_| !whole) {
+        Some((piece, _)) => piece,
+        None => sim.frame(),
+    };
     let fragments = tag_fragments(sc, &mut frame)?;
     let values = scenario::evaluate_all(&sc.measures, &frame, &result.measure_history);
     result.measures = sc

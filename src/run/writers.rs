@@ -1,12 +1,15 @@
 //! The output writers of a run: VTU snapshots with their PVD series, history.csv,
 //! measurements.csv, PNG pictures, the measurement plots, the outlines and summary.json.
+//! Over MPI processes each writes its piece of a snapshot (`rank-NNNN/NAME_SSSS.vtu`, its owned
+//! particles with their ids) and rank 0 the `NAME_SSSS.pvtu` that lists them, which the .pvd
+//! series points at; the other files come from rank 0.
 
 use super::restart::RunState;
 use super::{tag_fragments, RunError, RunResult};
 use crate::fragments::Fragments;
 use crate::output;
 use crate::output::png::{field_picture, PictureOptions};
-use crate::output::{csv::CsvWriter, pvd::PvdSeries, summary, vtu, Frame};
+use crate::output::{csv::CsvWriter, pvd::PvdSeries, pvtu, summary, vtu, Frame};
 use crate::scenario::{self, Scenario};
 use crate::solver::{Fault, Globals, Simulation};
 use serde_json::json;
@@ -41,6 +44,35 @@ const HISTORY_COLUMNS: [&str; 12] = [
     "momentum_z",
 ];
 
+/// The rows of the particles `ids` of a whole run's frame (in id order: the row of a particle
+/// is its id, the ids being 0..n).
+fn rows_by_id(whole: &Frame, ids: &[u32]) -> Result<Frame, RunError> {
+    if ids.iter().any(|&i| i as usize >= whole.len()) {
+        return Err(RunError::Output(
+            "a particle id beyond the gathered frame".into(),
+        ));
+    }
+    let take = |v: &[f64]| -> Vec<f64> { ids.iter().map(|&i| v[i as usize]).collect() };
+    let take3 = |v: &[[f64; 3]]| -> Vec<[f64; 3]> { ids.iter().map(|&i| v[i as usize]).collect() };
+    Ok(Frame {
+        positions: take3(&whole.positions),
+        body: ids.iter().map(|&i| whole.body[i as usize]).collect(),
+        spacing: take(&whole.spacing),
+        scalars: whole
+            .scalars
+            .iter()
+            .map(|(n, v)| (n.clone(), take(v)))
+            .collect(),
+        vectors: whole
+            .vectors
+            .iter()
+            .map(|(n, v)| (n.clone(), take3(v)))
+            .collect(),
+        body_names: whole.body_names.clone(),
+        ..*whole
+    })
+}
+
 /// The files of one run, opened in its output folder (appended to on a restart). Over several
 /// processes every one keeps the series' state and rank 0 (`root`) writes the files; each
 /// writes its own checkpoints (`ck_dir`).
@@ -50,6 +82,8 @@ pub(super) struct Writers<'a> {
     /// this process's checkpoint folder: `dir`, or `dir/rank-NNNN` over several processes
     pub ck_dir: PathBuf,
     root: bool,
+    /// over MPI processes (even one): (this rank, the number of processes); snapshots in pieces
+    pieces: Option<(usize, usize)>,
     pvd: PvdSeries,
     history: Option<CsvWriter>,
     measures: Option<CsvWriter>,
@@ -102,11 +136,13 @@ impl<'a> Writers<'a> {
             cols.extend(sc.measures.iter().map(|m| m.name.as_str()));
             Some(open_csv(&p, &cols, st0.measures_bytes).map_err(|e| out_err(&p, e))?)
         };
+        let pieces = crate::domain::world().map(|_| (rank, size));
         Ok(Self {
             sc,
             dir,
             ck_dir,
             root,
+            pieces,
             pvd,
             history,
             measures,
@@ -115,12 +151,21 @@ impl<'a> Writers<'a> {
         })
     }
 
-    /// The first outputs of a run from t = 0: its outlines and snapshot 0.
-    pub fn start(&mut self, frame: &mut Frame) -> Result<(), RunError> {
-        self.outlines0 = (0..frame.body_names.len())
-            .map(|b| crate::output::outline::outline(frame, b as u32))
-            .collect();
-        self.snapshot(frame)
+    /// The first outputs of a run from t = 0: its outlines and snapshot 0. `frame`: the whole
+    /// run's frame if the caller has it (gathered when needed).
+    pub fn start(
+        &mut self,
+        sim: &dyn Simulation,
+        frame: &mut Option<Frame>,
+    ) -> Result<(), RunError> {
+        // outlines are of axisymmetric runs only: gather only for them
+        if self.pieces.is_none() || sim.geometry() == "axisymmetric" {
+            let f = frame.get_or_insert_with(|| sim.frame());
+            self.outlines0 = (0..f.body_names.len())
+                .map(|b| crate::output::outline::outline(f, b as u32))
+                .collect();
+        }
+        self.snapshot(sim, frame)
     }
 
     /// One row of history.csv.
@@ -146,23 +191,75 @@ impl<'a> Writers<'a> {
     }
 
     /// The next VTU snapshot, added to the PVD series (with `[output.fragments]`: the
-    /// `fragment` field and the snapshot's fragment table).
-    pub fn snapshot(&mut self, frame: &mut Frame) -> Result<(), RunError> {
-        let file = format!("{}_{:04}.vtu", self.sc.name, self.snapshot);
-        if !self.root {
-            self.pvd.push(frame.time, &file);
-            self.snapshot += 1;
-            return Ok(());
+    /// `fragment` field and the snapshot's fragment table). `frame`: the whole run's frame if
+    /// the caller has it; made here when needed (gathered over the processes only for the
+    /// fragments: a decomposed run writes each process's piece from its own particles).
+    pub fn snapshot(
+        &mut self,
+        sim: &dyn Simulation,
+        frame: &mut Option<Frame>,
+    ) -> Result<(), RunError> {
+        let base = format!("{}_{:04}", self.sc.name, self.snapshot);
+        let Some((rank, size)) = self.pieces else {
+            let frame = frame.get_or_insert_with(|| sim.frame());
+            let file = format!("{base}.vtu");
+            let p = self.dir.join(&file);
+            self.fragment_table(frame)?;
+            let enc = self.sc.output.vtu.encoding(frame.len());
+            vtu::write_vtu_with(&p, frame, enc).map_err(|e| out_err(&p, e))?;
+            return self.push_series(frame.time, file);
+        };
+        let (local, ids) = sim
+            .piece()
+            .ok_or_else(|| RunError::Output("a decomposed run without its piece".into()))?;
+        let piece = match self.sc.output.fragments {
+            // the fragments are the whole run's: tag the gathered frame, keep this piece's rows
+            Some(_) => {
+                let whole = match frame {
+                    Some(f) => f,
+                    None => frame.insert(sim.frame()),
+                };
+                self.fragment_table(whole)?;
+                rows_by_id(whole, &ids)?
+            }
+            None => local,
+        };
+        let piece_file = |r: usize| format!("rank-{r:04}/{base}.vtu");
+        let p = self.dir.join(piece_file(rank));
+        if let Some(parent) = p.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| out_err(parent, e))?;
         }
-        let p = self.dir.join(&file);
+        let n_global = sim.particles();
+        let enc = self.sc.output.vtu.encoding(n_global);
+        vtu::write_piece(&p, &piece, &ids, enc).map_err(|e| out_err(&p, e))?;
+        let file = format!("{base}.pvtu");
+        if self.root {
+            let p = self.dir.join(&file);
+            let sources: Vec<String> = (0..size).map(piece_file).collect();
+            pvtu::write_pvtu(&p, &piece, &sources).map_err(|e| out_err(&p, e))?;
+        }
+        self.push_series(piece.time, file)
+    }
+
+    /// `[output.fragments]`: the `fragment` field on the (whole) frame and, from rank 0, the
+    /// snapshot's fragment table.
+    fn fragment_table(&self, frame: &mut Frame) -> Result<(), RunError> {
         if let Some(fr) = tag_fragments(self.sc, frame)? {
-            let p = self.dir.join(format!("fragments_{:04}.csv", self.snapshot));
-            output::fragments::write_fragment_table(&p, frame, &fr).map_err(|e| out_err(&p, e))?;
+            if self.root {
+                let p = self.dir.join(format!("fragments_{:04}.csv", self.snapshot));
+                output::fragments::write_fragment_table(&p, frame, &fr)
+                    .map_err(|e| out_err(&p, e))?;
+            }
         }
-        let enc = self.sc.output.vtu.encoding(frame.len());
-        vtu::write_vtu_with(&p, frame, enc).map_err(|e| out_err(&p, e))?;
-        self.pvd.push(frame.time, &file);
-        self.pvd.write().map_err(|e| out_err(&self.dir, e))?;
+        Ok(())
+    }
+
+    /// The snapshot `file` into the series (written by rank 0), and the next number.
+    fn push_series(&mut self, time: f64, file: String) -> Result<(), RunError> {
+        self.pvd.push(time, file);
+        if self.root {
+            self.pvd.write().map_err(|e| out_err(&self.dir, e))?;
+        }
         self.snapshot += 1;
         Ok(())
     }
@@ -222,8 +319,7 @@ impl<'a> Writers<'a> {
 
     /// After a numerical fault: the last snapshot and a summary naming the fault (best effort).
     pub fn failed(&mut self, sim: &dyn Simulation, fault: &Fault) {
-        let mut f = sim.frame();
-        let _ = self.snapshot(&mut f);
+        let _ = self.snapshot(sim, &mut None);
         if !self.root {
             return;
         }

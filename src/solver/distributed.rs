@@ -120,6 +120,14 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         }
     }
 
+    /// This process's owned particles in id order and their ids (a decomposed run).
+    pub(super) fn local_piece(&self) -> Option<(Frame, Vec<u32>)> {
+        self.domain.as_ref()?;
+        let mut ids = self.ps.id[..self.ps.n].to_vec();
+        ids.sort_unstable();
+        Some((self.local_frame(), ids))
+    }
+
     /// Every process's owned particles in id order (on every process).
     pub(super) fn gathered_frame(&self, d: &Domain<D>) -> Frame {
         let local = self.local_frame();

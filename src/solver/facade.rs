@@ -30,6 +30,11 @@ pub trait Simulation: Send {
     fn decomposition(&self) -> Option<serde_json::Value> {
         None
     }
+    /// This process's owned particles in id order, with their ids, in a decomposed run (not
+    /// collective; None in one process).
+    fn piece(&self) -> Option<(Frame, Vec<u32>)> {
+        None
+    }
 }
 
 impl<const D: usize, G: Geometry<D>, K: Kernel> Simulation for Solver<D, G, K> {
@@ -74,6 +79,9 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Simulation for Solver<D, G, K> {
     }
     fn decomposition(&self) -> Option<serde_json::Value> {
         self.decomposition_summary()
+    }
+    fn piece(&self) -> Option<(Frame, Vec<u32>)> {
+        self.local_piece()
     }
     fn save_checkpoint(&self) -> Vec<u8> {
         let counts: Vec<u32> = (0..self.ps.n).map(|i| self.nl_count(i) as u32).collect();
