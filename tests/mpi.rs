@@ -1,5 +1,5 @@
 //! The identical-results test of the domain decomposition: `mpirun -np N strike run` for
-//! N = 1, 2, 3 (oversubscribed on a small machine) on a plane-strain and a 3D scenario with
+//! N = 1, 2, 3, 4 (oversubscribed on a small machine) on a plane-strain and a 3D scenario with
 //! walls, symmetry planes and contact must give the threaded single-process run's snapshots bit
 //! for bit (the union of the processes' pieces, put in id order, against the single .vtu), and
 //! the same history and summary figures. Needs `--features mpi` and an MPI launcher (`MPIRUN`,
@@ -264,7 +264,7 @@ fn identical_on_any_rank_count(name: &str) {
     assert!(snaps.len() >= 2, "{name}: {} snapshots", snaps.len());
     let want = summary_figures(&reference);
     assert!(want["steps"].as_u64().unwrap() >= 30, "{name}: too short");
-    for np in [1, 2, 3] {
+    for np in [1, 2, 3, 4] {
         let out = out_dir(&format!("{name}-np{np}"));
         let text = run(&file, &out, Some(np), 1);
         // a launcher of another MPI than the binary's runs np single processes: one line only
@@ -311,12 +311,12 @@ fn identical_on_any_rank_count(name: &str) {
 }
 
 #[test]
-fn plane_strain_identical_on_1_2_3_processes() {
+fn plane_strain_identical_on_1_2_3_4_processes() {
     identical_on_any_rank_count("plane-strain.toml");
 }
 
 #[test]
-fn three_d_identical_on_1_2_3_processes() {
+fn three_d_identical_on_1_2_3_4_processes() {
     identical_on_any_rank_count("three-d.toml");
 }
 

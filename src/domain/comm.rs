@@ -19,10 +19,24 @@ pub trait Comm: Reduce {
         recv: &mut Vec<u8>,
         recv_counts: &mut Vec<usize>,
     );
+    /// Point-to-point exchange with `peers` (ascending ranks, not this one; a symmetric
+    /// relation: r lists s exactly when s lists r): `send` holds the bytes for `peers[k]` at
+    /// `send_counts[k]` bytes each, in peer order; `recv` gets each peer's bytes in peer order,
+    /// `recv_counts[k]` bytes each. Collective over the peers only.
+    fn exchange_with(
+        &self,
+        peers: &[usize],
+        send: &[u8],
+        send_counts: &[usize],
+        recv: &mut Vec<u8>,
+        recv_counts: &mut Vec<usize>,
+    );
     /// every process's bytes, in rank order, on every process
     fn all_gather(&self, local: &[u8]) -> Vec<Vec<u8>>;
     /// element-wise sum over the processes, in place (used on integer-valued weights: exact)
     fn sum_in_place(&self, v: &mut [f64]);
+    /// element-wise maximum over the processes, in place
+    fn max_in_place(&self, v: &mut [f64]);
     /// stop every process with this exit code (an error that only this process met)
     fn abort(&self, code: i32) -> !;
 }
@@ -62,10 +76,24 @@ impl Comm for Serial {
         recv_counts.clear();
         recv_counts.extend_from_slice(send_counts);
     }
+    fn exchange_with(
+        &self,
+        peers: &[usize],
+        _: &[u8],
+        _: &[usize],
+        recv: &mut Vec<u8>,
+        recv_counts: &mut Vec<usize>,
+    ) {
+        // one process has no peers
+        debug_assert!(peers.is_empty());
+        recv.clear();
+        recv_counts.clear();
+    }
     fn all_gather(&self, local: &[u8]) -> Vec<Vec<u8>> {
         vec![local.to_vec()]
     }
     fn sum_in_place(&self, _: &mut [f64]) {}
+    fn max_in_place(&self, _: &mut [f64]) {}
     fn abort(&self, code: i32) -> ! {
         std::process::exit(code)
     }

@@ -1,16 +1,22 @@
-//! Domain decomposition over processes (MPI): slabs along one axis, halo ghosts, migration.
+//! Domain decomposition over processes (MPI): recursive coordinate bisection weighted by work,
+//! halo ghosts, migration.
 //!
-//! - **Slabs.** Process r owns the particles with `cuts[r] <= x[axis] < cuts[r + 1]`, the axis
-//!   being the longest side of the initial bounding box and the cuts the weighted quantiles of
-//!   the particles along it (bisection with global sums, `cuts_between`). They are moved again
-//!   (rebalance) when the largest process holds more than `rebalance` times the mean.
+//! - **Recursive coordinate bisection** (RCB; Berger & Bokhari 1987, IEEE Trans. Comput.
+//!   C-36(5) 570): the processes 0..P are split into the first floor(P/2) and the rest, the
+//!   particles at the plane normal to the longest side of their bounding box that puts the
+//!   same share of the weight on each side, and each half again, to one process each. Each
+//!   cut is found by bisection with global sums (`rcb`), all the cuts of one level at once.
+//!   The weight of a particle is its work, 1 + its neighbours in range at the last rate pass
+//!   (the pair sums dominate a step); at the start (no lists yet) it is 1. Cut again
+//!   (rebalance) when the largest process holds more than `rebalance` times the mean weight.
 //! - **Halos** are ghosts of the one ghost mechanism (`crate::ghosts::HALO`): at a neighbour
 //!   rebuild each process sends the pair fields of its owned particles within `width` of
-//!   another's slab; between rebuilds the same lists are sent again (`refresh`), and the pass
-//!   results that ghosts need travel the same way (`Forward`). The wall and symmetry images
-//!   of halo particles are then made locally, as of owned ones.
-//! - **Migration**: at a rebuild, before the halos, the owned particles outside the slab go to
-//!   their owner with every field (`Particles::encode_particle`).
+//!   another's owned particles' bounding box, point to point to those peers; between
+//!   rebuilds the same lists are sent again (`refresh`), and the pass results that ghosts
+//!   need travel the same way (`Forward`). The wall and symmetry images of halo particles
+//!   are then made locally, as of owned ones.
+//! - **Migration**: at a rebuild, before the halos, the owned particles outside the process's
+//!   region go to their owner with every field (`Particles::encode_particle`).
 //!
 //! Neighbour rows are ordered by stable ids and a halo ghost has its particle's id, so each
 //! owned particle sums the same terms in the same order as in one process: the particle fields
@@ -53,9 +59,9 @@ pub struct Stats {
 /// The decomposition of one run's particles over the processes of `comm`.
 pub struct Domain<const D: usize> {
     pub comm: Arc<dyn Comm>,
-    pub axis: usize,
-    /// slab boundaries, `size + 1` of them (the first -inf, the last +inf)
-    pub cuts: Vec<f64>,
+    /// the bisection's cuts: `splits[m - 1]` = (axis, position) of the node whose right half
+    /// starts at process m (`owner`)
+    pub splits: Vec<(usize, f64)>,
     /// particles of the whole run
     pub n_global: usize,
     /// rebalance when the largest process holds more than this times the mean
@@ -65,58 +71,49 @@ pub struct Domain<const D: usize> {
     pub stats: Stats,
     /// migrations since the last rebalance attempt
     since_rebalance: u32,
-    /// per process, the owned indices sent to it as halo
+    /// the processes that exchange halos with this one (ascending ranks), from the last build
+    pub peers: Vec<usize>,
+    /// per process, the owned indices sent to it as halo (empty for a non-peer)
     send: Vec<Vec<u32>>,
     sbuf: Vec<u8>,
     scounts: Vec<usize>,
     rbuf: Vec<u8>,
     rcounts: Vec<usize>,
+    /// the send counts of the peers, in peer order
+    pcounts: Vec<usize>,
 }
 
 /// The default rebalance threshold (largest over mean).
 pub const REBALANCE: f64 = 1.1;
 
 impl<const D: usize> Domain<D> {
-    /// The decomposition of particles all present on every process (at the start of a run):
-    /// the longest axis, the cuts by particle count.
+    /// The decomposition of particles all present on every process (at the start of a run),
+    /// every particle weighing 1.
     pub fn new(comm: Arc<dyn Comm>, x: &[V<D>]) -> Self {
         let size = comm.size();
-        let mut axis = 0;
-        let mut best = f64::NEG_INFINITY;
-        for k in 0..D {
-            let lo = x.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min);
-            let hi = x.iter().map(|p| p[k]).fold(f64::NEG_INFINITY, f64::max);
-            if hi - lo > best {
-                best = hi - lo;
-                axis = k;
-            }
-        }
-        let xs: Vec<f64> = x.iter().map(|p| p[axis]).collect();
-        let w = vec![1.0; xs.len()];
-        let lo = xs.iter().cloned().fold(f64::INFINITY, f64::min);
-        let hi = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let (cuts, _) = cuts_between(&xs, &w, size, lo, hi, &|_| {});
+        let w = vec![1.0; x.len()];
+        let (splits, _) = rcb(x, &w, size, &|_| {}, &|_| {});
         Domain {
             comm,
-            axis,
-            cuts,
+            splits,
             n_global: x.len(),
             rebalance: REBALANCE,
             halo_ids: Vec::new(),
             stats: Stats::default(),
             since_rebalance: 0,
+            peers: Vec::new(),
             send: vec![Vec::new(); size],
             sbuf: Vec::new(),
             scounts: vec![0; size],
             rbuf: Vec::new(),
             rcounts: vec![0; size],
+            pcounts: Vec::new(),
         }
     }
 
     /// The process that owns position `x`.
     pub fn owner(&self, x: &V<D>) -> usize {
-        let size = self.cuts.len() - 1;
-        self.cuts[1..size].partition_point(|&c| c <= x[self.axis])
+        owner_of(&self.splits, self.comm.size(), x)
     }
 
     /// The owned particles of this process among all (`keep`, ascending indices).
@@ -127,38 +124,43 @@ impl<const D: usize> Domain<D> {
             .collect()
     }
 
-    /// Cuts again by the particles' current positions (weighted by count), if the largest
-    /// process holds more than `rebalance` times the mean; the imbalance is recorded.
-    fn maybe_rebalance(&mut self, ps: &Particles<D>) {
-        let n = ps.n as f64;
-        let mean = self.n_global as f64 / self.comm.size() as f64;
-        let imb = self.comm.max(n) / mean.max(1.0);
+    /// Cuts again by the particles' current positions and `work` (one weight per owned
+    /// particle), if the largest process holds more than `rebalance` times the mean weight;
+    /// the imbalance is recorded.
+    fn maybe_rebalance(&mut self, ps: &Particles<D>, work: &[f64]) {
+        let local: f64 = work.iter().sum();
+        let total = self.comm.sum(local);
+        let mean = total / self.comm.size() as f64;
+        let imb = self.comm.max(local) / mean.max(1e-300);
         self.stats.imbalance = imb;
         self.stats.imbalance_max = self.stats.imbalance_max.max(imb);
         self.since_rebalance += 1;
-        // not at every rebuild: cutting costs a sort and 60 reductions
+        // not at every rebuild: cutting costs about 60 reductions a level
         if imb <= self.rebalance || self.comm.size() == 1 || self.since_rebalance < 10 {
             return;
         }
         self.since_rebalance = 0;
-        let xs: Vec<f64> = ps.x[..ps.n].iter().map(|p| p[self.axis]).collect();
-        let w = vec![1.0; xs.len()];
         let comm = self.comm.clone();
-        let lo = -comm.max(-xs.iter().cloned().fold(f64::INFINITY, f64::min));
-        let hi = comm.max(xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
-        let (cuts, loads) = cuts_between(&xs, &w, comm.size(), lo, hi, &|v| comm.sum_in_place(v));
+        let (splits, loads) = rcb(
+            &ps.x[..ps.n],
+            work,
+            comm.size(),
+            &|v| comm.sum_in_place(v),
+            &|v| comm.max_in_place(v),
+        );
         // only a real improvement (lattice planes may not split better)
-        let new = loads.iter().cloned().fold(0.0, f64::max) / mean.max(1.0);
+        let new = loads.iter().cloned().fold(0.0, f64::max) / mean.max(1e-300);
         if new < imb - 0.02 {
-            self.cuts = cuts;
+            self.splits = splits;
             self.stats.rebalances += 1;
         }
     }
 
-    /// Send the owned particles outside this slab to their owners, with every field, after a
-    /// rebalance if one is due. Ghosts must be absent. Returns whether the owned set changed.
-    pub fn migrate(&mut self, ps: &mut Particles<D>) -> bool {
-        self.maybe_rebalance(ps);
+    /// Send the owned particles outside this process's region to their owners, with every
+    /// field, after a rebalance if one is due (`work`: the weight of each owned particle).
+    /// Ghosts must be absent. Returns whether the owned set changed.
+    pub fn migrate(&mut self, ps: &mut Particles<D>, work: &[f64]) -> bool {
+        self.maybe_rebalance(ps, work);
         let me = self.comm.rank();
         let size = self.comm.size();
         let mut keep = Vec::with_capacity(ps.n);
@@ -203,20 +205,30 @@ impl<const D: usize> Domain<D> {
     }
 
     /// Make the halo ghosts (ghosts must be absent): the pair fields of the owned particles
-    /// within `width` of each other process's slab, sent to it.
+    /// within `width` (in each coordinate) of another process's owned particles' bounding box,
+    /// sent to it. The boxes travel once (`all_gather`, 2 D words a process); the halos go
+    /// point to point to the peers, the processes whose boxes lie within `width` of this
+    /// one's. The boxes are the particles' own, not the regions of the decomposition, so the
+    /// halos are complete even when a rebuild without migration (a wall letting go) finds a
+    /// particle a little outside its region.
     pub fn build_halos(&mut self, ps: &mut Particles<D>, width: f64) {
         let me = self.comm.rank();
         let size = self.comm.size();
+        let boxes = self.owned_boxes(ps);
+        self.peers.clear();
         for r in 0..size {
-            let l = &mut self.send[r];
-            l.clear();
-            if r == me {
-                continue;
+            self.send[r].clear();
+            // the same test on both sides of a pair: the relation is symmetric, and a hair
+            // wider than the particles' test below
+            if r != me && near(&boxes[me.min(r)], &boxes[me.max(r)], width * (1.0 + 1e-9)) {
+                self.peers.push(r);
             }
-            let (lo, hi) = (self.cuts[r] - width, self.cuts[r + 1] + width);
-            l.extend((0..ps.n as u32).filter(|&i| {
-                let x = ps.x[i as usize][self.axis];
-                x >= lo && x < hi
+        }
+        for &r in &self.peers {
+            let (lo, hi) = &boxes[r];
+            self.send[r].extend((0..ps.n as u32).filter(|&i| {
+                let x = &ps.x[i as usize];
+                (0..D).all(|k| x[k] >= lo[k] - width && x[k] <= hi[k] + width)
             }));
         }
         let mut e = Enc(std::mem::take(&mut self.sbuf));
@@ -245,6 +257,36 @@ impl<const D: usize> Domain<D> {
         self.stats.halo_particles = self.halo_ids.len();
     }
 
+    /// Every process's owned particles' bounding box (lower and upper corner; an empty one
+    /// is +inf..-inf), in rank order.
+    fn owned_boxes(&self, ps: &Particles<D>) -> Vec<([f64; D], [f64; D])> {
+        let mut lo = [f64::INFINITY; D];
+        let mut hi = [f64::NEG_INFINITY; D];
+        for x in &ps.x[..ps.n] {
+            for k in 0..D {
+                lo[k] = lo[k].min(x[k]);
+                hi[k] = hi[k].max(x[k]);
+            }
+        }
+        let mut e = Enc::default();
+        lo.iter().chain(&hi).for_each(|&v| e.f64(v));
+        let all = self.comm.all_gather(&e.0);
+        all.iter()
+            .map(|b| {
+                let mut d = Dec::new(b);
+                let mut word = || {
+                    d.f64()
+                        .unwrap_or_else(|err| self.comm.abort(fatal(&format!("box: {err}"))))
+                };
+                let mut l = [0.0; D];
+                let mut h = [0.0; D];
+                l.iter_mut().for_each(|v| *v = word());
+                h.iter_mut().for_each(|v| *v = word());
+                (l, h)
+            })
+            .collect()
+    }
+
     /// Send the halo lists' current pair fields again (between rebuilds, and after the owned
     /// density changed); the halo ghosts are the leading ghosts.
     pub fn refresh(&mut self, ps: &mut Particles<D>) {
@@ -267,13 +309,23 @@ impl<const D: usize> Domain<D> {
         }
     }
 
-    /// The all-to-all of `sbuf`/`scounts` into `rbuf`/`rcounts`, counted in the stats.
+    /// The halo exchange of `sbuf` (packed in rank order; a non-peer's count is 0) with the
+    /// peers, point to point, into `rbuf` (in peer order, which is rank order), counted in
+    /// the stats: one message to each peer, empty or not.
     fn exchange(&mut self) {
         self.stats.halo_exchanges += 1;
         self.stats.halo_bytes += self.sbuf.len() as u64;
-        self.stats.halo_messages += self.scounts.iter().filter(|&&c| c > 0).count() as u64;
-        self.comm
-            .all_to_all(&self.sbuf, &self.scounts, &mut self.rbuf, &mut self.rcounts);
+        self.stats.halo_messages += self.peers.len() as u64;
+        self.pcounts.clear();
+        self.pcounts
+            .extend(self.peers.iter().map(|&r| self.scounts[r]));
+        self.comm.exchange_with(
+            &self.peers,
+            &self.sbuf,
+            &self.pcounts,
+            &mut self.rbuf,
+            &mut self.rcounts,
+        );
     }
 
     /// Forward `W` words per owned particle: the halo lists' values, received in halo order.
@@ -298,62 +350,122 @@ impl<const D: usize> Domain<D> {
     }
 }
 
-/// Weighted quantile cuts along one axis: `size - 1` interior cuts c_k with about k/size of the
-/// total weight below, by bisection on [lo, hi] (every process's extremes; 60 halvings), with
-/// -inf and +inf at the ends, and the weight each process then owns. `sum` adds a vector up
-/// over the processes (the identity when all particles are on this one). Particles on one
-/// lattice plane are not split: the weights are met to within a plane.
-fn cuts_between(
-    xs: &[f64],
-    weights: &[f64],
-    size: usize,
-    lo: f64,
-    hi: f64,
-    sum: &dyn Fn(&mut [f64]),
-) -> (Vec<f64>, Vec<f64>) {
-    let mut order: Vec<usize> = (0..xs.len()).collect();
-    order.sort_by(|&a, &b| xs[a].total_cmp(&xs[b]));
-    let sorted: Vec<f64> = order.iter().map(|&i| xs[i]).collect();
-    let mut prefix = vec![0.0; xs.len() + 1];
-    for (k, &i) in order.iter().enumerate() {
-        prefix[k + 1] = prefix[k] + weights[i];
-    }
-    let mut total = [prefix[xs.len()]];
-    sum(&mut total);
-    let total = total[0];
-    let m = size.saturating_sub(1);
-    let (mut a, mut b) = (vec![lo; m], vec![hi; m]);
-    let mut below = vec![0.0; m];
-    for _ in 0..60 {
-        for k in 0..m {
-            let c = 0.5 * (a[k] + b[k]);
-            below[k] = prefix[sorted.partition_point(|&x| x < c)];
+/// The owner of `x` under `splits` (see `Domain::splits`) over `size` processes.
+fn owner_of<const D: usize>(splits: &[(usize, f64)], size: usize, x: &V<D>) -> usize {
+    let (mut r0, mut n) = (0, size);
+    while n > 1 {
+        let h = n / 2;
+        let (axis, at) = splits[r0 + h - 1];
+        if x[axis] < at {
+            n = h;
+        } else {
+            r0 += h;
+            n -= h;
         }
-        sum(&mut below);
-        for k in 0..m {
-            let c = 0.5 * (a[k] + b[k]);
-            if below[k] < total * (k + 1) as f64 / size as f64 {
-                a[k] = c;
-            } else {
-                b[k] = c;
+    }
+    r0
+}
+
+/// Recursive coordinate bisection of the particles at `x` with weights `w` over `size`
+/// processes: the splits (see `Domain::splits`) and the weight each process then owns. A node
+/// of processes r0..r0+n (n > 1) is cut normal to the longest side of its particles' bounding
+/// box at the plane with n/2 of n shares of its weight below (bisection of the position on
+/// that side, 60 halvings); particles on one lattice plane are not split, so the shares are
+/// met to within a plane. `sum` and `max` reduce a vector element-wise over the processes
+/// (identities when every particle is on this one); the weights are integers, so the sums
+/// are exact and every process finds the same cuts.
+fn rcb<const D: usize>(
+    x: &[V<D>],
+    w: &[f64],
+    size: usize,
+    sum: &dyn Fn(&mut [f64]),
+    max: &dyn Fn(&mut [f64]),
+) -> (Vec<(usize, f64)>, Vec<f64>) {
+    let mut splits = vec![(0, 0.0); size.saturating_sub(1)];
+    // each particle's node: its first process and the node's process count
+    let mut node: Vec<(usize, usize)> = vec![(0, size); x.len()];
+    let mut level: Vec<(usize, usize)> = if size > 1 { vec![(0, size)] } else { vec![] };
+    while !level.is_empty() {
+        let m = level.len();
+        let slot = |nd: (usize, usize)| level.binary_search(&nd).ok();
+        // the nodes' bounding boxes (maxima of -lo and hi) and weights
+        let mut bb = vec![f64::NEG_INFINITY; 2 * D * m];
+        let mut total = vec![0.0; m];
+        for (i, p) in x.iter().enumerate() {
+            if let Some(k) = slot(node[i]) {
+                for d in 0..D {
+                    bb[2 * D * k + d] = bb[2 * D * k + d].max(-p[d]);
+                    bb[2 * D * k + D + d] = bb[2 * D * k + D + d].max(p[d]);
+                }
+                total[k] += w[i];
             }
         }
+        max(&mut bb);
+        sum(&mut total);
+        let mut axis = vec![0; m];
+        let (mut a, mut b) = (vec![0.0; m], vec![0.0; m]);
+        for k in 0..m {
+            let side = |d: usize| bb[2 * D * k + D + d] + bb[2 * D * k + d];
+            let best = (0..D).fold(0, |best, d| if side(d) > side(best) { d } else { best });
+            axis[k] = best;
+            // an empty node: any cut
+            let (lo, hi) = (-bb[2 * D * k + best], bb[2 * D * k + D + best]);
+            (a[k], b[k]) = if lo <= hi { (lo, hi) } else { (0.0, 0.0) };
+        }
+        let target: Vec<f64> = level
+            .iter()
+            .zip(&total)
+            .map(|(&(_, n), &t)| t * (n / 2) as f64 / n as f64)
+            .collect();
+        let mut below = vec![0.0; m];
+        for _ in 0..60 {
+            below.iter_mut().for_each(|v| *v = 0.0);
+            for (i, p) in x.iter().enumerate() {
+                if let Some(k) = slot(node[i]) {
+                    if p[axis[k]] < 0.5 * (a[k] + b[k]) {
+                        below[k] += w[i];
+                    }
+                }
+            }
+            sum(&mut below);
+            for k in 0..m {
+                let c = 0.5 * (a[k] + b[k]);
+                if below[k] < target[k] {
+                    a[k] = c;
+                } else {
+                    b[k] = c;
+                }
+            }
+        }
+        let mut next = Vec::new();
+        for (k, &(r0, n)) in level.iter().enumerate() {
+            let h = n / 2;
+            splits[r0 + h - 1] = (axis[k], b[k]);
+            next.extend([(r0, h), (r0 + h, n - h)].into_iter().filter(|c| c.1 > 1));
+        }
+        for (i, p) in x.iter().enumerate() {
+            let (r0, n) = node[i];
+            if n > 1 {
+                let h = n / 2;
+                let (ax, at) = splits[r0 + h - 1];
+                node[i] = if p[ax] < at { (r0, h) } else { (r0 + h, n - h) };
+            }
+        }
+        next.sort_unstable();
+        level = next;
     }
-    // the weight each process would own
-    for k in 0..m {
-        below[k] = prefix[sorted.partition_point(|&x| x < b[k])];
+    let mut loads = vec![0.0; size];
+    for (i, p) in x.iter().enumerate() {
+        loads[owner_of(&splits, size, p)] += w[i];
     }
-    sum(&mut below);
-    let mut loads = Vec::with_capacity(size);
-    let mut prev = 0.0;
-    for &w in below.iter().chain(std::iter::once(&total)) {
-        loads.push(w - prev);
-        prev = w;
-    }
-    let mut cuts = vec![f64::NEG_INFINITY];
-    cuts.extend(b);
-    cuts.push(f64::INFINITY);
-    (cuts, loads)
+    sum(&mut loads);
+    (splits, loads)
+}
+
+/// Whether box `a` and box `b` (lower, upper corners) come within `w` of each other in every
+/// coordinate (an empty box is near none).
+fn near<const D: usize>(a: &([f64; D], [f64; D]), b: &([f64; D], [f64; D]), w: f64) -> bool {
+    (0..D).all(|k| a.0[k] <= b.1[k] + w && b.0[k] <= a.1[k] + w)
 }
 
 /// Report a defect that stops every process; the exit code of an internal error.
@@ -391,35 +503,69 @@ mod tests {
     use super::*;
 
     #[test]
-    fn slab_cuts_split_by_weight() {
-        let xs: Vec<f64> = (0..1000).map(|i| i as f64).collect();
-        let w = vec![1.0; 1000];
-        let (c, loads) = cuts_between(&xs, &w, 4, 0.0, 999.0, &|_| {});
-        assert_eq!(c.len(), 5);
-        assert_eq!(loads, vec![250.0; 4]);
-        let d = Domain::<1> {
-            comm: Arc::new(Serial),
-            axis: 0,
-            cuts: c,
-            n_global: 1000,
-            rebalance: REBALANCE,
-            halo_ids: Vec::new(),
-            stats: Stats::default(),
-            since_rebalance: 0,
-            send: vec![Vec::new(); 4],
-            sbuf: Vec::new(),
-            scounts: vec![0; 4],
-            rbuf: Vec::new(),
-            rcounts: vec![0; 4],
-        };
+    fn rcb_splits_by_weight_into_boxes() {
+        // a 40 x 10 lattice over 4 processes: the long side is cut first, then each half's
+        // long side again
+        let x: Vec<V<2>> = (0..400)
+            .map(|i| V([(i % 40) as f64, (i / 40) as f64]))
+            .collect();
+        let w = vec![1.0; 400];
+        let (splits, loads) = rcb(&x, &w, 4, &|_| {}, &|_| {});
+        assert_eq!(loads, vec![100.0; 4]);
+        assert_eq!(splits[1].0, 0, "{splits:?}");
+        assert!((splits[1].1 - 19.5).abs() < 0.5, "{splits:?}");
+        // the halves are 20 x 10: cut along x again
+        assert_eq!((splits[0].0, splits[2].0), (0, 0), "{splits:?}");
         let mut count = [0; 4];
-        for &x in &xs {
-            count[d.owner(&V([x]))] += 1;
+        for p in &x {
+            count[owner_of(&splits, 4, p)] += 1;
         }
-        assert_eq!(count, [250, 250, 250, 250]);
-        // weights: the first half weighs three times as much
+        assert_eq!(count, [100; 4]);
+        // a 20 x 20 lattice over 4: x then y (the halves are 10 x 20)
+        let x: Vec<V<2>> = (0..400)
+            .map(|i| V([(i % 20) as f64, (i / 20) as f64]))
+            .collect();
+        let (splits, loads) = rcb(&x, &w, 4, &|_| {}, &|_| {});
+        assert_eq!(loads, vec![100.0; 4]);
+        assert_eq!(
+            (splits[1].0, splits[0].0, splits[2].0),
+            (0, 1, 1),
+            "{splits:?}"
+        );
+        // 3 processes: one third, then the other two thirds in half
+        let (splits, loads) = rcb(&x, &w, 3, &|_| {}, &|_| {});
+        assert_eq!(splits.len(), 2);
+        let sum: f64 = loads.iter().sum();
+        assert_eq!(sum, 400.0);
+        assert!(
+            loads.iter().all(|&l| (l - 400.0 / 3.0).abs() <= 20.0),
+            "{loads:?}"
+        );
+        // weights: the left half weighs three times as much, so 2 processes cut at a third
+        let x: Vec<V<1>> = (0..1000).map(|i| V([i as f64])).collect();
         let w: Vec<f64> = (0..1000).map(|i| if i < 500 { 3.0 } else { 1.0 }).collect();
-        let (c, _) = cuts_between(&xs, &w, 2, 0.0, 999.0, &|_| {});
-        assert!((c[1] - 333.5).abs() < 1.0, "{c:?}");
+        let (splits, loads) = rcb(&x, &w, 2, &|_| {}, &|_| {});
+        assert!((splits[0].1 - 333.5).abs() < 1.0, "{splits:?}");
+        // the share met to within a plane: 334 particles of weight 3 below
+        assert_eq!(loads, vec![1002.0, 998.0]);
+        // one process: no cut, everything its own
+        let (splits, loads) = rcb(&x, &w, 1, &|_| {}, &|_| {});
+        assert!(splits.is_empty());
+        assert_eq!(loads, vec![2000.0]);
+        assert_eq!(owner_of(&splits, 1, &x[7]), 0);
+    }
+
+    #[test]
+    fn boxes_near_within_the_width_only() {
+        let a = ([0.0, 0.0], [1.0, 1.0]);
+        // a corner 0.3 away in x and 0.2 in y
+        let b = ([1.3, 1.2], [2.0, 2.0]);
+        assert!(near(&a, &b, 0.3) && near(&b, &a, 0.3));
+        assert!(!near(&a, &b, 0.29) && !near(&b, &a, 0.29));
+        // overlapping in x, far in y
+        let c = ([0.5, 3.0], [0.7, 4.0]);
+        assert!(!near(&a, &c, 1.0) && near(&a, &c, 2.0));
+        let empty = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        assert!(!near(&a, &empty, 1e300) && !near(&empty, &a, 1e300));
     }
 }

@@ -51,6 +51,9 @@ pub fn init_if_launched() -> Option<Universe> {
     Some(universe)
 }
 
+/// The tag of the halo messages (point to point).
+const HALO_TAG: mpi::Tag = 20;
+
 fn displs(counts: &[Count]) -> Vec<Count> {
     counts
         .iter()
@@ -124,6 +127,41 @@ impl Comm for Mpi {
         }
         recv.truncate(total);
     }
+    fn exchange_with(
+        &self,
+        peers: &[usize],
+        send: &[u8],
+        send_counts: &[usize],
+        recv: &mut Vec<u8>,
+        recv_counts: &mut Vec<usize>,
+    ) {
+        recv.clear();
+        recv_counts.clear();
+        mpi::request::scope(|sc| {
+            // every send posted first (non-blocking), then the receives in peer order: no
+            // deadlock whatever the sizes; one message each way per peer, so one tag
+            let mut at = 0;
+            let mut sends = Vec::with_capacity(peers.len());
+            for (&r, &c) in peers.iter().zip(send_counts) {
+                let buf = &send[at..at + c];
+                at += c;
+                sends.push(mpi::request::WaitGuard::from(
+                    self.world
+                        .process_at_rank(r as i32)
+                        .immediate_send_with_tag(sc, buf, HALO_TAG),
+                ));
+            }
+            for &r in peers {
+                let (msg, _) = self
+                    .world
+                    .process_at_rank(r as i32)
+                    .receive_vec_with_tag::<u8>(HALO_TAG);
+                recv_counts.push(msg.len());
+                recv.extend_from_slice(&msg);
+            }
+            drop(sends);
+        });
+    }
     fn all_gather(&self, local: &[u8]) -> Vec<Vec<u8>> {
         let n = local.len() as Count;
         let mut counts: Vec<Count> = vec![0; self.size];
@@ -144,6 +182,11 @@ impl Comm for Mpi {
         let src = v.to_vec();
         self.world
             .all_reduce_into(&src[..], v, SystemOperation::sum());
+    }
+    fn max_in_place(&self, v: &mut [f64]) {
+        let src = v.to_vec();
+        self.world
+            .all_reduce_into(&src[..], v, SystemOperation::max());
     }
     fn abort(&self, code: i32) -> ! {
         self.world.abort(code)

@@ -43,7 +43,7 @@ fn decode_fault(b: &[u8]) -> Result<Fault, String> {
 
 impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
     /// Split the particles (all present on every process, as made by `new`) over the processes
-    /// of `comm`: each keeps the owned particles of its slab; the reductions go across them.
+    /// of `comm`: each keeps the owned particles of its region; the reductions go across them.
     pub fn distribute(&mut self, comm: Arc<dyn Comm>) {
         let d = Domain::new(comm.clone(), &self.ps.x[..self.ps.n]);
         self.ps.truncate_ghosts();
@@ -72,8 +72,10 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         let halo = st.halo_particles as f64;
         Some(serde_json::json!({
             "processes": c.size(),
-            "axis": d.axis,
-            "cuts": d.cuts[1..d.cuts.len() - 1].to_vec(),
+            "method": "rcb",
+            "splits": d.splits,
+            "peers_mean": mean(d.peers.len() as f64),
+            "peers_max": c.max(d.peers.len() as f64),
             "halo_bytes_per_step": mean(st.halo_bytes as f64) / steps,
             "halo_bytes_per_step_max": c.max(st.halo_bytes as f64) / steps,
             "halo_messages_per_step": mean(st.halo_messages as f64) / steps,
@@ -91,13 +93,21 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         }))
     }
 
-    /// Send the owned particles that left this slab to their owners (at a rebuild).
+    /// Send the owned particles that left this process's region to their owners (at a
+    /// rebuild).
     pub(super) fn migrate(&mut self) {
+        if self.domain.is_none() {
+            return;
+        }
+        // the work of each owned particle: 1 + its neighbours at the last rate pass
+        let work: Vec<f64> = (0..self.ps.n)
+            .map(|i| 1.0 + self.nl_count(i) as f64)
+            .collect();
         let Some(d) = self.domain.as_deref_mut() else {
             return;
         };
         self.ps.truncate_ghosts();
-        if d.migrate(&mut self.ps) {
+        if d.migrate(&mut self.ps, &work) {
             self.index_by_id();
         }
         self.lists_valid = false;
