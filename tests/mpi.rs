@@ -437,3 +437,78 @@ fn restart_on_the_same_process_count() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A restart on another number of processes (3, and a single process without MPI) from the
+/// checkpoint of a run on 2: every process reads both ranks' files and keeps the particles it
+/// owns; the final snapshot is the uninterrupted run's, bit for bit.
+#[test]
+fn restart_on_another_process_count() {
+    let dir = out_dir("restart-other");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(scenario("three-d.toml")).unwrap();
+    let text = text.replace(
+        "[solver]\n",
+        "[output]\ncheckpoint = { every = 3.0e-7, keep = 5 }\n[solver]\n",
+    );
+    let file = dir.join("restart.toml");
+    std::fs::write(&file, text).unwrap();
+    let full = dir.join("full");
+    run(&file, &full, Some(2), 1);
+    let ck = full.join("rank-0001").join("checkpoint_0001.ckpt");
+    assert!(ck.exists(), "no checkpoint {}", ck.display());
+    let last = files(&full, "pvtu").pop().unwrap();
+    let want = union_of_pieces(&last, 2);
+    for np in [Some(3), None] {
+        let again = dir.join(format!("again-{np:?}"));
+        for sub in ["rank-0000", "rank-0001"] {
+            std::fs::create_dir_all(again.join(sub)).unwrap();
+            let k = "checkpoint_0001.ckpt";
+            std::fs::copy(full.join(sub).join(k), again.join(sub).join(k)).unwrap();
+        }
+        let args = [
+            "run".to_string(),
+            file.display().to_string(),
+            "--quiet".into(),
+            "--out".into(),
+            again.display().to_string(),
+            "--restart".into(),
+            again
+                .join("rank-0001")
+                .join("checkpoint_0001.ckpt")
+                .display()
+                .to_string(),
+        ];
+        let o = match np {
+            Some(n) => {
+                let launcher = std::env::var("MPIRUN").unwrap_or_else(|_| "mpirun".into());
+                Command::new(launcher)
+                    .args(["-np", &n.to_string(), strike()])
+                    .args(&args)
+                    .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+                    .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+                    .env("OMPI_MCA_rmaps_base_oversubscribe", "1")
+                    .output()
+                    .unwrap()
+            }
+            None => Command::new(strike()).args(&args).output().unwrap(),
+        };
+        assert!(
+            o.status.success(),
+            "np {np:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let name = last.file_name().unwrap();
+        let got = match np {
+            Some(n) => union_of_pieces(&again.join(name), n),
+            None => read_vtu(&again.join(name).with_extension("vtu")),
+        };
+        assert_eq!(want.points, got.points, "np {np:?}");
+        for (n, v) in want.arrays.iter().filter(|(n, _)| n != "id") {
+            assert!(
+                v == array(&got, n),
+                "np {np:?}: {n} differs after the restart"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

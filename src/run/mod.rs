@@ -107,18 +107,30 @@ impl RunResult {
     }
 }
 
-/// This process's checkpoint for a restart from `p` (one of the processes' files, in a
-/// `rank-NNNN` folder): the same file name in this rank's folder. One process: `p` itself.
-fn rank_file(p: &Path, (rank, size): (usize, usize)) -> PathBuf {
+/// The checkpoint files of a restart from `p`: in a `rank-NNNN` folder (a run over several
+/// processes), the file of that name in every `rank-NNNN` folder beside it, in rank order;
+/// otherwise `p` alone (a single-process run's). True for the first.
+fn checkpoint_files(p: &Path) -> (Vec<PathBuf>, bool) {
     let parent = p.parent().unwrap_or(Path::new(""));
     let is_rank_dir = parent
         .file_name()
         .and_then(|n| n.to_str())
         .is_some_and(|n| n.starts_with("rank-"));
-    match (size > 1 && is_rank_dir, p.file_name()) {
-        (true, Some(f)) => parent.with_file_name(format!("rank-{rank:04}")).join(f),
-        _ => p.to_path_buf(),
+    let (Some(f), Some(top), true) = (p.file_name(), parent.parent(), is_rank_dir) else {
+        return (vec![p.to_path_buf()], false);
+    };
+    let mut v = Vec::new();
+    for r in 0.. {
+        let q = top.join(format!("rank-{r:04}")).join(f);
+        if !q.exists() {
+            break;
+        }
+        v.push(q);
     }
+    if v.is_empty() {
+        v.push(p.to_path_buf());
+    }
+    (v, true)
 }
 
 /// Run a scenario to its end time.
@@ -128,10 +140,29 @@ pub fn run(sc: &Scenario, opts: &RunOptions) -> Result<RunResult, RunError> {
 
 /// Read a checkpoint of the run driver into `sim`; its run state. Refused when the checkpoint
 /// was written under a scenario whose physics (all but `[output]`, `name`, `description`)
-/// differs from `sc`'s.
-fn restore(sim: &mut dyn Simulation, sc: &Scenario, path: &Path) -> Result<RunState, RunError> {
+/// differs from `sc`'s. Over the same number of processes as the run that wrote it, each
+/// reads its own rank's file; over another number (or a single-process run's file over
+/// several), each reads every rank's file and keeps the particles it owns, with rank 0's run
+/// state.
+fn restore(
+    sim: &mut dyn Simulation,
+    sc: &Scenario,
+    p: &Path,
+    (rank, size): (usize, usize),
+) -> Result<RunState, RunError> {
+    let (files, in_ranks) = checkpoint_files(p);
+    let same = if in_ranks {
+        files.len() == size
+    } else {
+        size == 1
+    };
+    let path = files[if same && in_ranks { rank } else { 0 }].clone();
     let err = |e: String| RunError::Checkpoint(format!("{}: {e}", path.display()));
-    let bytes = std::fs::read(path).map_err(|e| err(format!("cannot read: {e}")))?;
+    let read = |q: &Path| {
+        std::fs::read(q)
+            .map_err(|e| RunError::Checkpoint(format!("{}: cannot read: {e}", q.display())))
+    };
+    let bytes = read(&path)?;
     let (_, run) = checkpoint::sections(&bytes).map_err(err)?;
     let state = RunState::decode(run).map_err(err)?;
     let physics = sc.physics_json();
@@ -143,7 +174,16 @@ fn restore(sim: &mut dyn Simulation, sc: &Scenario, path: &Path) -> Result<RunSt
              [output], name and description"
         )));
     }
-    sim.load_checkpoint(&bytes).map_err(err)?;
+    if same {
+        sim.load_checkpoint(&bytes).map_err(err)?;
+        return Ok(state);
+    }
+    let all = files
+        .iter()
+        .map(|q| read(q))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mine = sim.redistribute(&all).map_err(err)?;
+    sim.load_checkpoint(&mine).map_err(err)?;
     Ok(state)
 }
 
@@ -159,7 +199,7 @@ pub fn run_with(sc: &Scenario, opts: &RunOptions, ctl: &RunControl) -> Result<Ru
     // its own checkpoints (in rank-NNNN/)
     let ranks = crate::domain::world().map_or((0, 1), |c| (c.rank(), c.size()));
     let restored = match &ctl.restart {
-        Some(p) => Some(restore(&mut *sim, sc, &rank_file(p, ranks))?),
+        Some(p) => Some(restore(&mut *sim, sc, p, ranks)?),
         None => None,
     };
     let mut out = match opts.write {

@@ -2,6 +2,7 @@
 //! neighbour rebuild, the agreement on faults and the gathered snapshot.
 
 use super::{Fault, Solver};
+use crate::checkpoint;
 use crate::codec::{Dec, Enc};
 use crate::domain::{self, Comm, Domain, Shared};
 use crate::geometry::Geometry;
@@ -128,6 +129,58 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
                 d.comm.abort(internal(&format!("fault message: {e}")));
             })),
         }
+    }
+
+    /// One checkpoint for this process made of the checkpoints of a run on another number of
+    /// processes (`files`: every process's file of one checkpoint, or a single-process run's
+    /// file): the particles of every file that this process owns now, the clock of the first.
+    /// Read by `load_checkpoint` as a checkpoint of this process.
+    pub(super) fn redistribute_checkpoints(&self, files: &[Vec<u8>]) -> Result<Vec<u8>, String> {
+        let want = checkpoint::Expect {
+            geometry: G::NAME,
+            kernel: K::NAME,
+            particles: self.domain.as_ref().map_or(self.ps.n, |d| d.n_global),
+            materials: self.mats.len(),
+            bodies: self.body_names.len(),
+            part: true,
+        };
+        let me = self.domain.as_ref().map_or(0, |d| d.comm.rank());
+        let mine =
+            |x: &crate::geometry::V<D>| self.domain.as_ref().map_or(true, |d| d.owner(x) == me);
+        let mut merged: Option<(crate::particles::Particles<D>, _, Vec<u32>)> = None;
+        for f in files {
+            let (solver, _) = checkpoint::sections(f)?;
+            let (mut ps, clock, counts) = checkpoint::decode_state::<D>(solver, &want)?;
+            let keep: Vec<u32> = (0..ps.n as u32)
+                .filter(|&i| mine(&ps.x[i as usize]))
+                .collect();
+            let kept: Vec<u32> = keep.iter().map(|&i| counts[i as usize]).collect();
+            match &mut merged {
+                None => {
+                    ps.select(&keep);
+                    merged = Some((ps, clock, kept));
+                }
+                Some((m, c0, mc)) => {
+                    if (clock.step, clock.time) != (c0.step, c0.time) {
+                        return Err(format!(
+                            "the processes' checkpoints are of different steps ({} and {})",
+                            c0.step, clock.step
+                        ));
+                    }
+                    let mut e = Enc::default();
+                    keep.iter()
+                        .for_each(|&i| ps.encode_particle(i as usize, &mut e));
+                    let mut d = Dec::new(&e.0);
+                    while d.done().is_err() {
+                        m.decode_particle(&mut d)?;
+                    }
+                    mc.extend(kept);
+                }
+            }
+        }
+        let (ps, clock, counts) = merged.ok_or("no checkpoint file")?;
+        let state = checkpoint::encode_state(G::NAME, K::NAME, &ps, &clock, &counts);
+        Ok(checkpoint::wrap(&state, &[]))
     }
 
     /// This process's owned particles in id order and their ids (a decomposed run).

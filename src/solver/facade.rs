@@ -35,6 +35,12 @@ pub trait Simulation: Send {
     fn piece(&self) -> Option<(Frame, Vec<u32>)> {
         None
     }
+    /// This process's checkpoint made of the checkpoint files of a run on another number of
+    /// processes (every process's file of one checkpoint): the particles it owns now
+    /// (`load_checkpoint` reads the result).
+    fn redistribute(&self, _files: &[Vec<u8>]) -> Result<Vec<u8>, String> {
+        Err("cannot redistribute checkpoints".into())
+    }
 }
 
 impl<const D: usize, G: Geometry<D>, K: Kernel> Simulation for Solver<D, G, K> {
@@ -82,6 +88,9 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Simulation for Solver<D, G, K> {
     }
     fn piece(&self) -> Option<(Frame, Vec<u32>)> {
         self.local_piece()
+    }
+    fn redistribute(&self, files: &[Vec<u8>]) -> Result<Vec<u8>, String> {
+        self.redistribute_checkpoints(files)
     }
     fn save_checkpoint(&self) -> Vec<u8> {
         let counts: Vec<u32> = (0..self.ps.n).map(|i| self.nl_count(i) as u32).collect();
