@@ -80,7 +80,8 @@ fn union(parent: &mut [u32], a: u32, b: u32) {
 
 /// The fragments of `frame` among the particles `select` (all when None), with links of
 /// `link` spacings; `cut_damaged`: fully damaged particles link to nothing and belong to no
-/// fragment (the scenario's fragments and measures always cut; false only for comparisons).
+/// fragment (`[output.fragments]` always cuts; a fragment measure with `cut_damaged = false`
+/// does not: its pieces are parted by a gap only).
 /// Err when the frame has no `mass` field or no spacings.
 pub fn find(
     frame: &Frame,

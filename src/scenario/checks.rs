@@ -507,6 +507,26 @@ impl Scenario {
                     return Err(self.error(k("link"), format!("must be > 0, got {l}")));
                 }
             }
+            let fragment_kind = matches!(
+                m.kind,
+                MeasureKind::FragmentCount
+                    | MeasureKind::LargestFragmentMass
+                    | MeasureKind::Perforated
+            );
+            if m.cut_damaged.is_some() && !fragment_kind {
+                return Err(self.error(
+                    k("cut_damaged"),
+                    "only for the fragment measures (fragment-count, largest-fragment-mass, perforated)",
+                ));
+            }
+            if let Some(r) = m.radius {
+                if m.kind != MeasureKind::Perforated {
+                    return Err(self.error(k("radius"), "only for a perforated measure"));
+                }
+                if !finite_pos(r) {
+                    return Err(self.error(k("radius"), format!("must be > 0, got {r}")));
+                }
+            }
             let impact = matches!(
                 m.kind,
                 MeasureKind::CloudLength

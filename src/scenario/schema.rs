@@ -616,6 +616,14 @@ pub struct Measure {
     /// `crate::fragments::DEFAULT_LINK`)
     #[serde(default)]
     pub link: Option<f64>,
+    /// fragment measures: whether fully damaged particles link to nothing (default true, as
+    /// `[output.fragments]`); false: pieces are parted by a gap only
+    #[serde(default)]
+    pub cut_damaged: Option<bool>,
+    /// `perforated`: only pieces wholly within this distance of the impact line count (a
+    /// finite wall's edge), m
+    #[serde(default)]
+    pub radius: Option<f64>,
 }
 
 impl Measure {

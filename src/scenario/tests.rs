@@ -224,6 +224,21 @@ fn cases(csv_dir: &Path) -> Vec<(&'static str, String, &'static str)> {
             "measure[0].kind",
         ),
         (
+            "radius on a measure other than perforated",
+            format!("{h}{BAR}[[measure]]\nname = \"n\"\nkind = \"fragment-count\"\nradius = 1e-3 # <-\n"),
+            "measure[0].radius",
+        ),
+        (
+            "perforated radius not positive",
+            format!("{h}{BAR}[[measure]]\nname = \"p\"\nkind = \"perforated\"\naxis = \"y\"\nvalue = 0.0\nradius = 0.0 # <-\n"),
+            "measure[0].radius",
+        ),
+        (
+            "cut_damaged on a measure other than a fragment measure",
+            format!("{h}{BAR}[[measure]]\nname = \"d\"\nkind = \"extent\"\nbody = \"bar\"\naxis = \"y\"\ncut_damaged = false # <-\n"),
+            "measure[0].cut_damaged",
+        ),
+        (
             "picture time outside",
             format!("{h}{BAR}[[output.picture]]\nfield = \"pressure\"\ntimes = [0.0, 2e-5] # <-\n"),
             "output.picture[0].times[1]",

@@ -321,37 +321,32 @@ pub fn evaluate(m: &Measure, frame: &Frame) -> Result<f64, String> {
         }
         MeasureKind::FragmentCount | MeasureKind::LargestFragmentMass => {
             let link = m.link.unwrap_or(crate::fragments::DEFAULT_LINK);
-            let fr = crate::fragments::find(frame, link, Some(&idx), true)?;
+            let cut = m.cut_damaged.unwrap_or(true);
+            let fr = crate::fragments::find(frame, link, Some(&idx), cut)?;
             match m.kind {
                 MeasureKind::FragmentCount => Ok(fr.count() as f64),
                 _ => Ok(fr.largest().map_or(0.0, |f| f.mass)),
             }
         }
         MeasureKind::Perforated => {
-            // 1 when a fragment (of all the particles) lies wholly more than `band` behind
-            // the level `value` (a wall's rear face): debris through a hole or detached spall
-            let a = need(m.axis, "axis", m)?.component(frame.axisymmetric);
-            if a >= frame.dim.max(1) {
-                return Err(format!("axis beyond the {}D frame", frame.dim));
-            }
-            let level = need(m.value, "value", m)?;
+            // 1 when a piece (of all the particles) lies wholly more than `band` behind the
+            // level `value` (a wall's rear face), and wholly within `radius` of the impact
+            // line when given: debris through a hole or a detached spall
+            let line = ImpactLine::new(m, frame)?;
             let margin = m.band.unwrap_or(0.0);
+            let radius = m.radius.unwrap_or(f64::INFINITY);
             let link = m.link.unwrap_or(crate::fragments::DEFAULT_LINK);
-            let fr = crate::fragments::find(frame, link, None, true)?;
-            // per fragment label: whether every particle is behind
+            let cut = m.cut_damaged.unwrap_or(true);
+            let fr = crate::fragments::find(frame, link, None, cut)?;
+            // per piece label: whether every particle is behind and inside
             let mut behind: std::collections::HashMap<u32, bool> = Default::default();
             for (k, &l) in fr.label.iter().enumerate() {
                 if l < 0.0 {
                     continue;
                 }
-                let x = frame.positions[k][a];
-                let d = if m.from == End::Min {
-                    level - x
-                } else {
-                    x - level
-                };
-                let e = behind.entry(l as u32).or_insert(true);
-                *e &= d > margin;
+                let p = &frame.positions[k];
+                let ok = line.behind(p) > margin && line.off_axis(p) <= radius;
+                *behind.entry(l as u32).or_insert(true) &= ok;
             }
             Ok(if behind.values().any(|&b| b) {
                 1.0
@@ -402,6 +397,14 @@ impl ImpactLine {
             .sum::<f64>()
             .sqrt()
     }
+    /// How far a position lies behind the level (negative in front of it).
+    fn behind(&self, p: &[f64; 3]) -> f64 {
+        if self.below {
+            self.level - p[self.axis]
+        } else {
+            p[self.axis] - self.level
+        }
+    }
     /// (length, width) of the cloud, the particles more than `margin` behind the level: the
     /// largest distance of a centre behind the level, and twice the largest distance of a
     /// centre from the line.
@@ -410,11 +413,7 @@ impl ImpactLine {
         let (mut len, mut wid) = (0.0f64, 0.0f64);
         for &k in idx {
             let p = &frame.positions[k];
-            let behind = if self.below {
-                self.level - p[self.axis]
-            } else {
-                p[self.axis] - self.level
-            };
+            let behind = self.behind(p);
             if behind > margin && behind.is_finite() {
                 n += 1;
                 len = len.max(behind);

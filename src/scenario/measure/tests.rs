@@ -48,6 +48,8 @@ fn m(kind: MeasureKind) -> Measure {
         of: None,
         point: None,
         link: None,
+        cut_damaged: None,
+        radius: None,
     }
 }
 
@@ -356,6 +358,58 @@ fn perforated_by_a_detached_piece_only() {
     // above y = -10 every piece is
     p.value = Some(-10.0);
     assert_eq!(evaluate(&p, &f), Ok(1.0));
+}
+
+/// A column of five particles at x = 0, y = 0..4 (spacing 1), the damage of each given.
+fn column(damage: [f64; 5]) -> Frame {
+    let mut f = frame();
+    f.positions = (0..5).map(|j| [0.0, j as f64, 0.0]).collect();
+    f.body = vec![0; 5];
+    f.spacing = vec![1.0; 5];
+    f.scalars = vec![
+        ("mass".into(), vec![1.0; 5]),
+        ("damage".into(), damage.to_vec()),
+    ];
+    f
+}
+
+#[test]
+fn perforated_by_damaged_debris_and_within_a_radius() {
+    let mut p = m(MeasureKind::Perforated);
+    p.body = None;
+    p.axis = Some(Axis::Y);
+    p.value = Some(2.5);
+    p.from = End::Max;
+    // y = 3 fully damaged: the default cuts every link through it, so y = 4 is a piece
+    // wholly behind y = 2.5; linked by a gap only, the column is one piece across the level
+    let mut f = column([0.0, 0.0, 0.0, 1.0, 0.0]);
+    assert_eq!(evaluate(&p, &f), Ok(1.0));
+    p.cut_damaged = Some(false);
+    assert_eq!(evaluate(&p, &f), Ok(0.0));
+    // the last particle fully damaged and parted by a gap (debris through a hole): no
+    // fragment for the default, a piece of its own for cut_damaged = false
+    f = column([0.0, 0.0, 0.0, 0.0, 1.0]);
+    f.positions[4] = [0.0, 6.0, 0.0];
+    p.cut_damaged = None;
+    assert_eq!(evaluate(&p, &f), Ok(0.0));
+    p.cut_damaged = Some(false);
+    assert_eq!(evaluate(&p, &f), Ok(1.0));
+    // the same piece 5 from the line x = 0 (past a wall's edge): outside radius 1, inside 6
+    f.positions[4] = [5.0, 6.0, 0.0];
+    p.radius = Some(1.0);
+    assert_eq!(evaluate(&p, &f), Ok(0.0));
+    p.radius = Some(6.0);
+    assert_eq!(evaluate(&p, &f), Ok(1.0));
+    // the impact line through x = 5
+    p.point = Some(vec![5.0, 0.0]);
+    p.radius = Some(1.0);
+    assert_eq!(evaluate(&p, &f), Ok(1.0));
+    // a fragment count linked by a gap only: the column and the lone particle
+    let mut c = m(MeasureKind::FragmentCount);
+    c.body = None;
+    assert_eq!(evaluate(&c, &f), Ok(1.0));
+    c.cut_damaged = Some(false);
+    assert_eq!(evaluate(&c, &f), Ok(2.0));
 }
 
 fn impact_measure(kind: MeasureKind, dim: usize) -> Measure {
