@@ -30,6 +30,7 @@ mod taylor_copper_mushroom;
 mod taylor_copper_za;
 mod tensile_rod;
 mod tillotson_hugoniot;
+mod whipple;
 
 use serde::Serialize;
 

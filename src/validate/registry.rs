@@ -124,6 +124,11 @@ pub(super) fn all() -> Vec<Rung> {
             run: super::hvi_tillotson::hvi_tillotson,
         },
         Rung {
+            id: "whipple-shield-rz",
+            description: "a 4.765 mm aluminium sphere at 7 km/s through a Whipple shield in (r, z): perforated, with the Christiansen equation beside it",
+            run: super::whipple::whipple,
+        },
+        Rung {
             id: "hvi-steel-on-al",
             description: "4340 steel projectile on an aluminium plate at 6 km/s, plane strain and 3D: runs balanced",
             run: super::hvi::steel_on_aluminium,
