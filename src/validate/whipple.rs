@@ -75,16 +75,29 @@ pub(super) fn whipple(quick: bool, out: Option<&Path>) -> Result<Vec<RungResult>
         if quick { 2.0 } else { 1.0 },
     )?;
     let dx_mm = sc.bodies[0].spacing * 1e3;
-    let d_p = 2.0 * 2.3825e-3;
+    // the sphere's diameter, as the example gives it
+    let d_p = match sc
+        .bodies
+        .iter()
+        .find(|b| b.name == "projectile")
+        .map(|b| &b.shape)
+    {
+        Some(crate::scenario::Shape::Circle { radius, .. }) => 2.0 * radius,
+        _ => return Err("whipple-shield-rz: no circular body 'projectile'".into()),
+    };
+    let end = sc.solver.end_time;
     let res = run_rung(&sc, out)?;
     let perforated = finite_measure(&res, "perforated")?;
     let bumper = finite_measure(&res, "bumper_hole")?;
     let mut rows = vec![
-        end_time_row(ID, "whipple", dx_mm, &res, 40e-6, 1e-12 * 40e-6),
+        end_time_row(ID, "whipple", dx_mm, &res, end, 1e-12 * end),
         energy_drift_row(ID, "relative energy drift", &res, 1e-3),
         RungResult::new(
             ID,
-            &format!("rear wall perforated by the 4.765 mm sphere (dx {dx_mm:.2} mm; tests: yes)"),
+            &format!(
+                "rear wall perforated by the {:.3} mm sphere (dx {dx_mm:.2} mm; tests: yes)",
+                d_p * 1e3
+            ),
             perforated,
             1.0,
             0.0,
