@@ -55,18 +55,52 @@ pub fn in_range<'a, const D: usize, K: Kernel>(
     ps: &'a Particles<D>,
     nl: &'a NeighbourList,
     i: usize,
-) -> impl Iterator<Item = Pair<D>> + 'a {
-    let (xi, hi) = (ps.x[i], ps.h[i]);
-    let (n, free) = (ps.n, ps.free_of(i));
-    nl.of(i).iter().filter_map(move |&j| {
-        let j = j as usize;
-        // no pair with an image across a wall that has let particle i go
-        if free != 0 && j >= n && ps.ghost_chain[j - n] & free != 0 {
-            return None;
+) -> InRange<'a, D, K> {
+    // x and h of one length: one bounds check per candidate
+    let x = &ps.x[..];
+    InRange {
+        row: nl.of(i).iter(),
+        x,
+        h: &ps.h[..x.len()],
+        ghost_chain: &ps.ghost_chain,
+        xi: ps.x[i],
+        hi: ps.h[i],
+        n: ps.n,
+        free: ps.free_of(i),
+        kernel: std::marker::PhantomData,
+    }
+}
+
+/// The iterator of [`in_range`].
+pub struct InRange<'a, const D: usize, K> {
+    row: std::slice::Iter<'a, u32>,
+    x: &'a [V<D>],
+    h: &'a [f64],
+    ghost_chain: &'a [u32],
+    xi: V<D>,
+    hi: f64,
+    n: usize,
+    free: u32,
+    kernel: std::marker::PhantomData<K>,
+}
+
+impl<const D: usize, K: Kernel> Iterator for InRange<'_, D, K> {
+    type Item = Pair<D>;
+    #[inline(always)]
+    fn next(&mut self) -> Option<Pair<D>> {
+        for &j in self.row.by_ref() {
+            let j = j as usize;
+            // no pair with an image across a wall that has let particle i go
+            if self.free != 0 && j >= self.n && self.ghost_chain[j - self.n] & self.free != 0 {
+                continue;
+            }
+            let xij = self.xi - self.x[j];
+            let r2 = xij.norm2();
+            // a Verlet list holds skin candidates: only the pairs in range count
+            if within(K::SUPPORT, self.hi, self.h[j], r2) {
+                return Some(Pair { j, xij, r2 });
+            }
         }
-        let xij = xi - ps.x[j];
-        let r2 = xij.norm2();
-        // a Verlet list holds skin candidates: only the pairs in range count
-        within(K::SUPPORT, hi, ps.h[j], r2).then_some(Pair { j, xij, r2 })
-    })
+        None
+    }
 }

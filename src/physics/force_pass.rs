@@ -5,7 +5,7 @@
 
 use super::artificial_stress::pair_weight;
 use super::heat;
-use super::rate_pass::Rates;
+use super::rate_pass::{RateTensors, Rates};
 use super::viscosity::{mu_ij, pi_of_mu, ViscositySwitch};
 use super::Dissipation;
 use crate::geometry::{Geometry, Sym3, T3, V};
@@ -54,8 +54,8 @@ impl Payload {
         &mut self,
         ps: &Particles<D>,
         rates: &[Rates<D>],
+        tensors: &RateTensors,
         diss: &Dissipation,
-        full_correction: bool,
         sources: &[S],
         halo: &mut dyn ghosts::Forward,
     ) {
@@ -74,12 +74,12 @@ impl Payload {
         } else {
             self.visc_f.clear();
         }
-        self.has_corr = full_correction;
-        if full_correction {
+        self.has_corr = tensors.full_correction;
+        if self.has_corr {
             // a ghost's neighbourhood is its source's mirrored: C_ghost = R C_src R
             ghosts::sync_t3(
                 &mut self.corr,
-                rates.iter().map(|r| r.corr),
+                tensors.corr.iter().copied(),
                 ps,
                 sources,
                 halo,
@@ -94,7 +94,7 @@ impl Payload {
             // the share tensor of the consistent artificial stress, mirrored the same way
             ghosts::sync_t3(
                 &mut self.share,
-                rates.iter().map(|r| r.as_share),
+                tensors.share.iter().copied(),
                 ps,
                 sources,
                 halo,

@@ -18,7 +18,7 @@ pub use correction::{invert_block, Correction};
 pub use density::summation_density;
 pub use force_pass::{forces, ForcePre, Forces, Payload};
 pub use heat::Heat;
-pub use rate_pass::{rates, Rates};
+pub use rate_pass::{rates, RateTensors, Rates};
 pub use viscosity::{pi_ij, Viscosity, ViscositySwitch};
 
 /// The numerical options the passes need.

@@ -11,6 +11,7 @@ use crate::material::MaterialParams;
 use crate::neighbours::pairs::{self, PairGeom};
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
+use rayon::iter::Either;
 use rayon::prelude::*;
 
 /// Output of the rate pass for one particle.
@@ -24,14 +25,42 @@ pub struct Rates<const D: usize> {
     pub xsph: V<D>,
     /// axisymmetry: the discrete inverse radius of the pair sums (0 in Cartesian geometries)
     pub inv_r: f64,
-    /// the gradient correction C = M^-T (corrected grad W = C grad W); identity when off
-    pub corr: T3,
     /// neighbours in range (support hbar), for output and the neighbour-count check
     pub neighbours: u32,
+}
+
+/// The rate pass's tensors of the features that need them, one per owned particle, empty
+/// when the feature is off (so a run without them carries no 72 bytes per particle each).
+#[derive(Clone, Debug, Default)]
+pub struct RateTensors {
+    /// the gradient correction C = M^-T (corrected grad W = C grad W): full correction only
+    pub corr: Vec<T3>,
     /// the consistent artificial stress: the share tensor A of the weight f^n in the
     /// neighbourhood's second moment, sum_j V_j (f^n - x_ij.A.x_ij/r^2) x_ij (x) x_ij |W'|/r = 0
-    /// (A = phi I on a square lattice; zero otherwise)
-    pub as_share: T3,
+    /// (A = phi I on a square lattice; zero otherwise): that form only
+    pub share: Vec<T3>,
+    /// whether the last rate pass ran with the full correction (so `corr` is filled, and the
+    /// ghosts need theirs, even on a rank that owns no particle)
+    pub full_correction: bool,
+}
+
+impl RateTensors {
+    pub fn heap_bytes(&self) -> usize {
+        use crate::particles::heap_bytes;
+        heap_bytes(&self.corr) + heap_bytes(&self.share)
+    }
+}
+
+/// The elements of `v` as `Some` when it holds one per particle (`n`), else `n` times `None`.
+fn each_or_none<T: Send>(
+    v: &mut [T],
+    n: usize,
+) -> impl IndexedParallelIterator<Item = Option<&mut T>> {
+    if v.len() == n {
+        Either::Left(v.par_iter_mut().map(Some))
+    } else {
+        Either::Right((0..n).into_par_iter().map(|_| None))
+    }
 }
 
 /// Rate pass: continuity, velocity gradient, strain and rotation rates, Jaumann stress rate.
@@ -50,107 +79,138 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
     diss: &Dissipation,
     correct: Correction,
     out: &mut Vec<Rates<D>>,
+    tensors: &mut RateTensors,
 ) {
     let (xsph_eps, switch) = (diss.xsph, diss.viscosity.switch);
     let share_of = diss
         .art_stress
         .filter(|a| a.form == ArtificialStressForm::Consistent);
-    out.resize(ps.n, Rates::default());
-    out.par_iter_mut()
-        .with_min_len(256)
-        .enumerate()
-        .for_each(|(i, o)| {
-            let xi = ps.x[i];
-            let vi = ps.v[i];
-            let hi = ps.h[i];
-            let rhoi = ps.rho[i];
-            // axisymmetry: sum_j A_j |r_j| dW/dr (the discrete d r/d r of the ring volumes)
-            let mut kappa_sum = 0.0;
-            let mut count = 0u32;
-            let mut drho = 0.0;
-            let mut l = T3::ZERO;
-            let mut mm = T3::ZERO;
-            let mut xs = V::<D>::ZERO;
-            let mut share = ShareMoments::default();
-            for p in pairs::in_range::<D, K>(ps, nl, i) {
-                count += 1;
-                if p.r2 <= 0.0 {
-                    continue;
+    let n = ps.n;
+    out.resize(n, Rates::default());
+    let on = |b: bool| if b { n } else { 0 };
+    tensors.full_correction = correct == Correction::Full;
+    tensors
+        .corr
+        .resize(on(correct == Correction::Full), T3::IDENTITY);
+    tensors.share.resize(on(share_of.is_some()), T3::ZERO);
+    // the body of one particle: its rates, its correction and its share tensor
+    let one = |i: usize| -> (Rates<D>, T3, T3) {
+        let xi = ps.x[i];
+        let vi = ps.v[i];
+        let hi = ps.h[i];
+        let rhoi = ps.rho[i];
+        // axisymmetry: sum_j A_j |r_j| dW/dr (the discrete d r/d r of the ring volumes)
+        let mut kappa_sum = 0.0;
+        let mut count = 0u32;
+        let mut drho = 0.0;
+        let mut l = T3::ZERO;
+        let mut mm = T3::ZERO;
+        let mut xs = V::<D>::ZERO;
+        let mut share = ShareMoments::default();
+        for p in pairs::in_range::<D, K>(ps, nl, i) {
+            count += 1;
+            if p.r2 <= 0.0 {
+                continue;
+            }
+            let (j, xij) = (p.j, p.xij);
+            let PairGeom { r, hbar, g, .. } = PairGeom::new::<K>(&p, hi, ps.h[j]);
+            let vij = vi - ps.v[j];
+            let mj = ps.m[j] / G::volume_weight(&ps.x[j]);
+            let vol = mj / ps.rho[j];
+            drho += G::continuity_term(ps.m[j], vol, vij.dot(g));
+            kappa_sum += G::radius_term(vol, &ps.x[j], &g);
+            // L^ab = sum vol_j v_ji^a d_b W
+            for a in 0..D {
+                for b in 0..D {
+                    l.0[a][b] -= vol * vij[a] * g[b];
+                    mm.0[a][b] -= vol * xij[a] * g[b];
                 }
-                let (j, xij) = (p.j, p.xij);
-                let PairGeom { r, hbar, g, .. } = PairGeom::new::<K>(&p, hi, ps.h[j]);
-                let vij = vi - ps.v[j];
-                let mj = ps.m[j] / G::volume_weight(&ps.x[j]);
-                let vol = mj / ps.rho[j];
-                drho += G::continuity_term(ps.m[j], vol, vij.dot(g));
-                kappa_sum += G::radius_term(vol, &ps.x[j], &g);
-                // L^ab = sum vol_j v_ji^a d_b W
+            }
+            if let Some(ast) = &share_of {
+                let dpij = 0.5 * (ps.dp[i] + ps.dp[j]);
+                share.add::<D, K>(ast, vol, xij, g, p.r2, r, dpij, hbar);
+            }
+            if xsph_eps > 0.0 {
+                let rhobar = 0.5 * (rhoi + ps.rho[j]);
+                xs -= xsph::pair_term::<D, K>(vij, mj, rhobar, r, hbar);
+            }
+        }
+        let as_share = if share_of.is_some() {
+            share.solve::<D>()
+        } else {
+            T3::ZERO
+        };
+        let mut corr = T3::IDENTITY;
+        if correct != Correction::Off {
+            // Randles & Libersky (1996) / Bonet & Lok (1999) gradient correction:
+            // L = L_raw M^-1 with M = sum_j V_j x_ji (x) grad W_ij, exact for linear fields
+            if let Some(minv) = invert_block::<D>(&mm) {
                 for a in 0..D {
                     for b in 0..D {
-                        l.0[a][b] -= vol * vij[a] * g[b];
-                        mm.0[a][b] -= vol * xij[a] * g[b];
+                        corr.0[a][b] = minv.0[b][a];
                     }
                 }
-                if let Some(ast) = &share_of {
-                    let dpij = 0.5 * (ps.dp[i] + ps.dp[j]);
-                    share.add::<D, K>(ast, vol, xij, g, p.r2, r, dpij, hbar);
+                let mut lc = T3::ZERO;
+                for a in 0..D {
+                    for b in 0..D {
+                        lc.0[a][b] = (0..D).map(|c| l.0[a][c] * minv.0[c][b]).sum();
+                    }
                 }
-                if xsph_eps > 0.0 {
-                    let rhobar = 0.5 * (rhoi + ps.rho[j]);
-                    xs -= xsph::pair_term::<D, K>(vij, mj, rhobar, r, hbar);
-                }
+                l = lc;
             }
-            let as_share = if share_of.is_some() {
-                share.solve::<D>()
+        }
+        let hoop = G::hoop_rate(&xi, &vi, hi);
+        let drho = G::density_rate(rhoi, drho, hoop);
+        l.0[2][2] += hoop;
+        let edot = l.sym();
+        let omega = l.skew();
+        let mat = &mats[ps.mat[i] as usize];
+        let ds = if mat.strength.has_deviatoric() {
+            // G(p, T) for Steinberg-Guinan, G0 otherwise (the fields read only when needed)
+            let g = if mat.strength.needs_pressure() {
+                mat.shear_at(ps.p[i], ps.rho[i], ps.temp[i])
             } else {
-                T3::ZERO
+                mat.shear_modulus
             };
-            let mut corr = T3::IDENTITY;
-            if correct != Correction::Off {
-                // Randles & Libersky (1996) / Bonet & Lok (1999) gradient correction:
-                // L = L_raw M^-1 with M = sum_j V_j x_ji (x) grad W_ij, exact for linear fields
-                if let Some(minv) = invert_block::<D>(&mm) {
-                    for a in 0..D {
-                        for b in 0..D {
-                            corr.0[a][b] = minv.0[b][a];
-                        }
-                    }
-                    let mut lc = T3::ZERO;
-                    for a in 0..D {
-                        for b in 0..D {
-                            lc.0[a][b] = (0..D).map(|c| l.0[a][c] * minv.0[c][b]).sum();
-                        }
-                    }
-                    l = lc;
-                }
-            }
-            let hoop = G::hoop_rate(&xi, &vi, hi);
-            let drho = G::density_rate(rhoi, drho, hoop);
-            l.0[2][2] += hoop;
-            let edot = l.sym();
-            let omega = l.skew();
-            let mat = &mats[ps.mat[i] as usize];
-            let ds = if mat.strength.has_deviatoric() {
-                // G(p, T) for Steinberg-Guinan, G0 otherwise (the fields read only when needed)
-                let g = if mat.strength.needs_pressure() {
-                    mat.shear_at(ps.p[i], ps.rho[i], ps.temp[i])
-                } else {
-                    mat.shear_modulus
-                };
-                stress_rate::jaumann(&edot, &omega, &ps.s[i], g)
-            } else {
-                Sym3::ZERO
-            };
-            *o = Rates {
+            stress_rate::jaumann(&edot, &omega, &ps.s[i], g)
+        } else {
+            Sym3::ZERO
+        };
+        (
+            Rates {
                 drho,
                 ds,
                 divv: l.trace(),
                 visc_f: switch.factor(&l, ps.c[i], hi),
                 inv_r: G::discrete_inv_radius(kappa_sum, &xi, hi),
                 xsph: xs * xsph_eps,
-                corr,
                 neighbours: count,
-                as_share,
-            };
-        });
+            },
+            corr,
+            as_share,
+        )
+    };
+    if tensors.corr.is_empty() && tensors.share.is_empty() {
+        // the common case: no tensor kept, the plain loop
+        out.par_iter_mut()
+            .with_min_len(256)
+            .enumerate()
+            .for_each(|(i, o)| *o = one(i).0);
+    } else {
+        out.par_iter_mut()
+            .zip(each_or_none(&mut tensors.corr, n))
+            .zip(each_or_none(&mut tensors.share, n))
+            .with_min_len(256)
+            .enumerate()
+            .for_each(|(i, ((o, o_corr), o_share))| {
+                let (r, corr, as_share) = one(i);
+                *o = r;
+                if let Some(c) = o_corr {
+                    *c = corr;
+                }
+                if let Some(a) = o_share {
+                    *a = as_share;
+                }
+            });
+    }
 }

@@ -13,6 +13,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             + self.cross.heap_bytes()
             + heap_bytes(&self.contact)
             + heap_bytes(&self.rates)
+            + self.rate_tensors.heap_bytes()
             + self.payload.heap_bytes()
             + heap_bytes(&self.forces)
             + heap_bytes(&self.force_pre)

@@ -90,6 +90,8 @@ pub struct Solver<const D: usize, G: Geometry<D>, K: Kernel> {
     cross: NeighbourList,
     contact: Vec<ContactRates<D>>,
     rates: Vec<Rates<D>>,
+    /// the rate pass's tensors of the features that are on
+    rate_tensors: physics::RateTensors,
     /// what the force pass reads of the rate pass on ghosts too
     payload: Payload,
     forces: Vec<Forces<D>>,
@@ -178,6 +180,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             cross: NeighbourList::default(),
             contact: Vec::new(),
             rates: Vec::new(),
+            rate_tensors: Default::default(),
             payload: Payload::default(),
             forces: Vec::new(),
             force_pre: Vec::new(),
@@ -382,6 +385,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             &self.settings.dissipation,
             self.settings.gradient_correction,
             &mut self.rates,
+            &mut self.rate_tensors,
         );
         // the lists hold skin candidates: the in-range counts come from the rate pass (as
         // without a skin, the pairs of the SPH sums, those across bodies not counted)
@@ -398,8 +402,8 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         self.payload.sync(
             &self.ps,
             &self.rates,
+            &self.rate_tensors,
             &self.settings.dissipation,
-            self.settings.gradient_correction == Correction::Full,
             &self.planes,
             halo,
         );

@@ -88,6 +88,7 @@ pub(super) fn jaumann_rotation(
             &diss,
             crate::physics::Correction::VelocityGradient,
             &mut rates,
+            &mut Default::default(),
         );
         for i in 0..ps.n {
             ps.ds[i] = rates[i].ds;

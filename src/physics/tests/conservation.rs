@@ -32,19 +32,18 @@ fn art_stress_passes(
     mats: &[Material],
     mut d: Dissipation,
     form: ArtificialStressForm,
-) -> (Vec<Rates<2>>, Vec<Forces<2>>) {
+) -> (Vec<T3>, Vec<Forces<2>>) {
     d.art_stress = Some(ArtificialStress {
         eps: 0.3,
         n: 4.0,
         form,
     });
     let mut rr = Vec::new();
-    rates::<2, Cartesian, CubicSpline>(ps, nl, mats, &d, Correction::Off, &mut rr);
-    let sh: Vec<T3> = rr.iter().map(|r| r.as_share).collect();
+    let sh = rates::<2, Cartesian, CubicSpline>(ps, nl, mats, &d, Correction::Off, &mut rr).share;
     let share = (form == ArtificialStressForm::Consistent).then_some(&sh[..]);
     let mut f = Vec::new();
     forces::<2, Cartesian, CubicSpline>(ps, nl, &rr, &d, None, share, &mut Vec::new(), &mut f);
-    (rr, f)
+    (sh, f)
 }
 
 /// The artificial stress terms of both forms conserve momentum and energy too.
@@ -59,9 +58,9 @@ fn artificial_stress_conserves_momentum_and_energy() {
         ArtificialStressForm::Consistent,
         ArtificialStressForm::Monaghan,
     ] {
-        let (rr, f) = art_stress_passes(&ps, &nl, &mats, diss(), form);
+        let (sh, f) = art_stress_passes(&ps, &nl, &mats, diss(), form);
         assert_eq!(
-            rr[0].as_share != T3::ZERO,
+            sh.first().is_some_and(|a| *a != T3::ZERO),
             form == ArtificialStressForm::Consistent
         );
         assert_conserved(&ps, &f);
@@ -112,9 +111,9 @@ fn lattice_art_stress(sx: f64, sy: f64, b: f64) -> (T3, [f64; 2], f64) {
         d.viscosity.alpha = 0.0;
         d.viscosity.beta = 0.0;
         d.heat = None;
-        let (rr, f) = art_stress_passes(&ps, &nl, &mats, d, form);
+        let (sh, f) = art_stress_passes(&ps, &nl, &mats, d, form);
         if form == ArtificialStressForm::Consistent {
-            share = rr[centre].as_share;
+            share = sh[centre];
         }
         ay = ay.max(f[centre].a[1].abs());
         ax[k] = f[centre].a[0];
@@ -241,8 +240,8 @@ fn corrected_sums_conserve_momentum_and_energy() {
         [2.1e-3, 0.3e-3],
     ]);
     let nl = crate::neighbours::all_pair(&ps.x, &ps.h, ps.n, 2.0);
-    let rr = rates_for(&ps, &nl, &mats, Correction::Full, ViscositySwitch::None);
-    let corr: Vec<T3> = rr.iter().map(|r| r.corr).collect();
+    let (rr, t) = rates_with(&ps, &nl, &mats, Correction::Full, ViscositySwitch::None);
+    let corr = t.corr;
     assert!(
         corr.iter().any(|c| (c.0[0][0] - 1.0).abs() > 0.1),
         "no correction"
@@ -317,8 +316,8 @@ fn corrected_work_is_exact_for_linear_velocity() {
             + (s.get(1, 1) - p) * a[1][1])
             / ps.rho[k]
     };
-    let rr = rates_for(&ps, &nl, &mats, Correction::Full, ViscositySwitch::None);
-    let corr: Vec<T3> = rr.iter().map(|r| r.corr).collect();
+    let (rr, t) = rates_with(&ps, &nl, &mats, Correction::Full, ViscositySwitch::None);
+    let corr = t.corr;
     let mut f = Vec::new();
     forces::<2, Cartesian, CubicSpline>(
         &ps,

@@ -33,7 +33,8 @@ fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
         a.form = ArtificialStressForm::Monaghan;
         a
     });
-    payload.sync::<D, Plane<D>>(ps, rates, &d, false, &[], &mut crate::ghosts::NoHalo);
+    let none = RateTensors::default();
+    payload.sync::<D, Plane<D>>(ps, rates, &none, &d, &[], &mut crate::ghosts::NoHalo);
     if let Some(c) = corr {
         payload.corr = c.to_vec();
         payload.has_corr = true;
@@ -45,7 +46,7 @@ fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
     force_pass::forces::<D, G, K>(ps, nl, rates, diss, &payload, pre, out);
 }
 
-/// The rate pass with the materials' plain parameters.
+/// The rate pass with the materials' plain parameters; its tensors (correction, share) returned.
 fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
     ps: &Particles<D>,
     nl: &NeighbourList,
@@ -53,9 +54,11 @@ fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
     diss: &Dissipation,
     correct: Correction,
     out: &mut Vec<Rates<D>>,
-) {
+) -> RateTensors {
     let params: Vec<_> = mats.iter().map(Material::params).collect();
-    rate_pass::rates::<D, G, K>(ps, nl, &params, diss, correct, out);
+    let mut t = RateTensors::default();
+    rate_pass::rates::<D, G, K>(ps, nl, &params, diss, correct, out, &mut t);
+    t
 }
 
 /// Four particles within each other's reach, not on a lattice.
@@ -104,11 +107,22 @@ fn rates_for(
     c: Correction,
     sw: ViscositySwitch,
 ) -> Vec<Rates<2>> {
+    rates_with(ps, nl, mats, c, sw).0
+}
+
+/// `rates_for` with the pass's tensors.
+fn rates_with(
+    ps: &Particles<2>,
+    nl: &NeighbourList,
+    mats: &[Material],
+    c: Correction,
+    sw: ViscositySwitch,
+) -> (Vec<Rates<2>>, RateTensors) {
     let mut rr = Vec::new();
     let mut d = diss();
     d.viscosity.switch = sw;
-    rates::<2, Cartesian, CubicSpline>(ps, nl, mats, &d, c, &mut rr);
-    rr
+    let t = rates::<2, Cartesian, CubicSpline>(ps, nl, mats, &d, c, &mut rr);
+    (rr, t)
 }
 
 fn diss() -> Dissipation {
