@@ -93,6 +93,7 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
         .corr
         .resize(on(correct == Correction::Full), T3::IDENTITY);
     tensors.share.resize(on(share_of.is_some()), T3::ZERO);
+    let corrected = correct != Correction::Off;
     // the body of one particle: its rates, its correction and its share tensor
     let one = |i: usize| -> (Rates<D>, T3, T3) {
         let xi = ps.x[i];
@@ -123,7 +124,14 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
             for a in 0..D {
                 for b in 0..D {
                     l.0[a][b] -= vol * vij[a] * g[b];
-                    mm.0[a][b] -= vol * xij[a] * g[b];
+                }
+            }
+            // the moment matrix of the correction, only when there is one
+            if corrected {
+                for a in 0..D {
+                    for b in 0..D {
+                        mm.0[a][b] -= vol * xij[a] * g[b];
+                    }
                 }
             }
             if let Some(ast) = &share_of {
@@ -141,7 +149,7 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
             T3::ZERO
         };
         let mut corr = T3::IDENTITY;
-        if correct != Correction::Off {
+        if corrected {
             // Randles & Libersky (1996) / Bonet & Lok (1999) gradient correction:
             // L = L_raw M^-1 with M = sum_j V_j x_ji (x) grad W_ij, exact for linear fields
             if let Some(minv) = invert_block::<D>(&mm) {
