@@ -249,12 +249,15 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
                 };
                 for (aa, row) in t.iter_mut().enumerate().take(D) {
                     for (bb, x) in row.iter_mut().enumerate().take(D) {
-                        *x = sbar * (si.get(aa, bb) + sj.get(aa, bb));
+                        let sum = si.get(aa, bb) + sj.get(aa, bb);
+                        // sbar is 1 or 0: no product where it is 1 (the same bits)
+                        *x = if corr.is_some() { sbar * sum } else { sum };
                     }
                     row[aa] -= pbar + pij;
                 }
                 // artificial stress (R_i + R_j) f^n, kept apart for its work term
                 let mut rf = Sym3::ZERO;
+                let mut with_rf = false;
                 if let Some(ast) = diss.art_stress {
                     let rsum = ri.add(&ps.r[j]);
                     if rsum.0.iter().any(|&x| x != 0.0) {
@@ -262,6 +265,7 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
                         let sh = share.map(|sh| (&sh[i], &sh[j]));
                         let fn_ = pair_weight::<D, K>(&ast, r, dpij, hbar, xij, r2, sh);
                         rf = rsum.scale(fn_);
+                        with_rf = true;
                         for (aa, row) in t.iter_mut().enumerate().take(D) {
                             for (bb, x) in row.iter_mut().enumerate().take(D) {
                                 *x += rf.get(aa, bb);
@@ -277,9 +281,22 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
                     let mut s = 0.0;
                     for bb in 0..D {
                         s += t[aa][bb] * g[bb];
-                        w += (sbar * si.get(aa, bb) + 0.5 * rf.get(aa, bb)) * vij[aa] * g[bb];
                     }
                     acc[aa] = mj * s;
+                }
+                if with_rf {
+                    for aa in 0..D {
+                        for bb in 0..D {
+                            w += (sbar * si.get(aa, bb) + 0.5 * rf.get(aa, bb)) * vij[aa] * g[bb];
+                        }
+                    }
+                } else if corr.is_none() {
+                    // rf = 0, sbar = 1 (corrected and without rf, w is 0)
+                    for aa in 0..D {
+                        for bb in 0..D {
+                            w += si.get(aa, bb) * vij[aa] * g[bb];
+                        }
+                    }
                 }
                 a += acc;
                 let vg = vij.dot(g);
