@@ -95,7 +95,7 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
     tensors.share.resize(on(share_of.is_some()), T3::ZERO);
     let corrected = correct != Correction::Off;
     // the body of one particle: its rates, its correction and its share tensor
-    let one = |i: usize| -> (Rates<D>, T3, T3) {
+    let one = move |i: usize| -> (Rates<D>, T3, T3) {
         let xi = ps.x[i];
         let vi = ps.v[i];
         let hi = ps.h[i];
