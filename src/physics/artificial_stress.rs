@@ -23,7 +23,7 @@ pub enum ArtificialStressForm {
     #[default]
     Monaghan,
     /// f^n - x_ij.(A_i + A_j).x_ij/(2 r^2), A the share tensor of f^n in the second moment of
-    /// the particle's neighbourhood (`Rates::as_share`): the continuum part is removed, also in
+    /// the particle's neighbourhood (`RateTensors::share`): the continuum part is removed, also in
     /// a stretched neighbourhood, so a smooth tension field is transmitted in full, while a pair
     /// closer than its neighbours is still pushed apart. For elastic dynamics (with n = 8: only the slope of f^n resists the tensile
     /// instability); in large plastic flow it orders the particles less well
