@@ -56,7 +56,7 @@ pub fn in_range<'a, const D: usize, K: Kernel>(
     nl: &'a NeighbourList,
     i: usize,
 ) -> InRange<'a, D, K> {
-    // x and h of one length: one bounds check per candidate
+    // x and h cut to one length, the form measured in BENCHMARKS.md (2026-12-23)
     let x = &ps.x[..];
     InRange {
         row: nl.of(i).iter(),

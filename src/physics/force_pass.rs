@@ -74,31 +74,17 @@ impl Payload {
         } else {
             self.visc_f.clear();
         }
-        self.has_corr = tensors.full_correction;
-        if self.has_corr {
+        self.has_corr = tensors.corr.is_some();
+        if let Some(c) = &tensors.corr {
             // a ghost's neighbourhood is its source's mirrored: C_ghost = R C_src R
-            ghosts::sync_t3(
-                &mut self.corr,
-                tensors.corr.iter().copied(),
-                ps,
-                sources,
-                halo,
-            );
+            ghosts::sync_t3(&mut self.corr, c.iter().copied(), ps, sources, halo);
         } else {
             self.corr.clear();
         }
-        self.has_share = diss
-            .art_stress
-            .is_some_and(|a| a.form == super::ArtificialStressForm::Consistent);
-        if self.has_share {
+        self.has_share = tensors.share.is_some();
+        if let Some(a) = &tensors.share {
             // the share tensor of the consistent artificial stress, mirrored the same way
-            ghosts::sync_t3(
-                &mut self.share,
-                tensors.share.iter().copied(),
-                ps,
-                sources,
-                halo,
-            );
+            ghosts::sync_t3(&mut self.share, a.iter().copied(), ps, sources, halo);
         } else {
             self.share.clear();
         }

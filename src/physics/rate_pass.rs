@@ -29,37 +29,43 @@ pub struct Rates<const D: usize> {
     pub neighbours: u32,
 }
 
-/// The rate pass's tensors of the features that need them, one per owned particle, empty
+/// The rate pass's tensors of the features that need them, one per owned particle; `None`
 /// when the feature is off (so a run without them carries no 72 bytes per particle each).
 #[derive(Clone, Debug, Default)]
 pub struct RateTensors {
     /// the gradient correction C = M^-T (corrected grad W = C grad W): full correction only
-    pub corr: Vec<T3>,
+    pub corr: Option<Vec<T3>>,
     /// the consistent artificial stress: the share tensor A of the weight f^n in the
     /// neighbourhood's second moment, sum_j V_j (f^n - x_ij.A.x_ij/r^2) x_ij (x) x_ij |W'|/r = 0
     /// (A = phi I on a square lattice; zero otherwise): that form only
-    pub share: Vec<T3>,
-    /// whether the last rate pass ran with the full correction (so `corr` is filled, and the
-    /// ghosts need theirs, even on a rank that owns no particle)
-    pub full_correction: bool,
+    pub share: Option<Vec<T3>>,
 }
 
 impl RateTensors {
     pub fn heap_bytes(&self) -> usize {
         use crate::particles::heap_bytes;
-        heap_bytes(&self.corr) + heap_bytes(&self.share)
+        let of = |t: &Option<Vec<T3>>| t.as_ref().map_or(0, heap_bytes);
+        of(&self.corr) + of(&self.share)
     }
 }
 
-/// The elements of `v` as `Some` when it holds one per particle (`n`), else `n` times `None`.
+/// Keep `slot` as `n` tensors (`fill` for new ones) when `on`, else drop it.
+fn keep(slot: &mut Option<Vec<T3>>, on: bool, n: usize, fill: T3) {
+    if on {
+        slot.get_or_insert_with(Vec::new).resize(n, fill);
+    } else {
+        *slot = None;
+    }
+}
+
+/// The elements of a kept column (one per particle) as `Some`, else `n` times `None`.
 fn each_or_none<T: Send>(
-    v: &mut [T],
+    v: Option<&mut Vec<T>>,
     n: usize,
 ) -> impl IndexedParallelIterator<Item = Option<&mut T>> {
-    if v.len() == n {
-        Either::Left(v.par_iter_mut().map(Some))
-    } else {
-        Either::Right((0..n).into_par_iter().map(|_| None))
+    match v {
+        Some(v) => Either::Left(v.par_iter_mut().map(Some)),
+        None => Either::Right((0..n).into_par_iter().map(|_| None)),
     }
 }
 
@@ -87,12 +93,13 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
         .filter(|a| a.form == ArtificialStressForm::Consistent);
     let n = ps.n;
     out.resize(n, Rates::default());
-    let on = |b: bool| if b { n } else { 0 };
-    tensors.full_correction = correct == Correction::Full;
-    tensors
-        .corr
-        .resize(on(correct == Correction::Full), T3::IDENTITY);
-    tensors.share.resize(on(share_of.is_some()), T3::ZERO);
+    keep(
+        &mut tensors.corr,
+        correct == Correction::Full,
+        n,
+        T3::IDENTITY,
+    );
+    keep(&mut tensors.share, share_of.is_some(), n, T3::ZERO);
     let corrected = correct != Correction::Off;
     // the body of one particle: its rates, its correction and its share tensor
     let one = move |i: usize| -> (Rates<D>, T3, T3) {
@@ -198,7 +205,7 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
             as_share,
         )
     };
-    if tensors.corr.is_empty() && tensors.share.is_empty() {
+    if tensors.corr.is_none() && tensors.share.is_none() {
         // the common case: no tensor kept, the plain loop
         out.par_iter_mut()
             .with_min_len(256)
@@ -206,8 +213,8 @@ pub fn rates<const D: usize, G: Geometry<D>, K: Kernel>(
             .for_each(|(i, o)| *o = one(i).0);
     } else {
         out.par_iter_mut()
-            .zip(each_or_none(&mut tensors.corr, n))
-            .zip(each_or_none(&mut tensors.share, n))
+            .zip(each_or_none(tensors.corr.as_mut(), n))
+            .zip(each_or_none(tensors.share.as_mut(), n))
             .with_min_len(256)
             .enumerate()
             .for_each(|(i, ((o, o_corr), o_share))| {

@@ -39,7 +39,8 @@ fn art_stress_passes(
         form,
     });
     let mut rr = Vec::new();
-    let sh = rates::<2, Cartesian, CubicSpline>(ps, nl, mats, &d, Correction::Off, &mut rr).share;
+    let t = rates::<2, Cartesian, CubicSpline>(ps, nl, mats, &d, Correction::Off, &mut rr);
+    let sh = t.share.unwrap_or_default();
     let share = (form == ArtificialStressForm::Consistent).then_some(&sh[..]);
     let mut f = Vec::new();
     forces::<2, Cartesian, CubicSpline>(ps, nl, &rr, &d, None, share, &mut Vec::new(), &mut f);
@@ -241,7 +242,7 @@ fn corrected_sums_conserve_momentum_and_energy() {
     ]);
     let nl = crate::neighbours::all_pair(&ps.x, &ps.h, ps.n, 2.0);
     let (rr, t) = rates_with(&ps, &nl, &mats, Correction::Full, ViscositySwitch::None);
-    let corr = t.corr;
+    let corr = t.corr.expect("the full correction keeps C");
     assert!(
         corr.iter().any(|c| (c.0[0][0] - 1.0).abs() > 0.1),
         "no correction"
@@ -317,7 +318,7 @@ fn corrected_work_is_exact_for_linear_velocity() {
             / ps.rho[k]
     };
     let (rr, t) = rates_with(&ps, &nl, &mats, Correction::Full, ViscositySwitch::None);
-    let corr = t.corr;
+    let corr = t.corr.expect("the full correction keeps C");
     let mut f = Vec::new();
     forces::<2, Cartesian, CubicSpline>(
         &ps,
