@@ -90,6 +90,11 @@ impl Default for ExactSum {
 }
 
 impl ExactSum {
+    /// Back to the empty sum.
+    pub fn clear(&mut self) {
+        self.len = 0;
+        self.special = 0.0;
+    }
     /// Add one term (two-sum of Knuth/Dekker against each partial).
     pub fn add(&mut self, mut x: f64) {
         if !x.is_finite() {
@@ -169,6 +174,38 @@ impl ExactSum {
     }
 }
 
+/// The exact sums of `K` terms per index over `0..n`, in parallel: each of a few chunks of
+/// indices (two per thread) sums exactly into its own `K` accumulators of `scratch` (kept by
+/// the caller: one accumulator is 17 KB, too large to pass through rayon's reduction on a
+/// worker's stack, and the step allocates nothing), and the chunks merge exactly, so every
+/// value has the same bits for any thread count.
+pub fn par_sums_exact<const K: usize>(
+    n: usize,
+    term: impl Fn(usize) -> [f64; K] + Sync,
+    scratch: &mut Vec<ExactSum>,
+) -> [ExactSum; K] {
+    use rayon::prelude::*;
+    let chunks = (2 * rayon::current_num_threads()).clamp(1, n.div_ceil(4096).max(1));
+    let per = n.div_ceil(chunks);
+    if scratch.len() < K * chunks {
+        scratch.resize(K * chunks, ExactSum::default());
+    }
+    let acc = &mut scratch[..K * chunks];
+    acc.par_chunks_mut(K).enumerate().for_each(|(c, a)| {
+        a.iter_mut().for_each(ExactSum::clear);
+        for i in c * per..((c + 1) * per).min(n) {
+            for (a, t) in a.iter_mut().zip(term(i)) {
+                a.add(t);
+            }
+        }
+    });
+    let (first, rest) = acc.split_at_mut(K);
+    for r in rest.chunks(K) {
+        first.iter_mut().zip(r).for_each(|(a, b)| a.merge(b));
+    }
+    std::array::from_fn(|k| first[k])
+}
+
 /// The exact sum of the terms (`ExactSum`).
 pub fn sum_exact(xs: impl Iterator<Item = f64>) -> ExactSum {
     let mut s = ExactSum::default();
@@ -219,5 +256,29 @@ mod tests {
         assert_eq!(a.to_bits(), b.to_bits());
         assert_eq!(a.to_bits(), parts.value().to_bits());
         assert_ne!(a.to_bits(), 0);
+        // in parallel chunks, on one thread and on three: the same bits as the serial sum
+        let n = 50_000;
+        let t = |k: usize| {
+            let x = ((k * 7919 % 1000) as f64 - 500.0) * 1.1f64.powi((k % 300) as i32 - 150);
+            [x, 1.0 / (k as f64 + 1.0)]
+        };
+        let serial = [
+            sum_exact((0..n).map(|k| t(k)[0])).value(),
+            sum_exact((0..n).map(|k| t(k)[1])).value(),
+        ];
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let par = pool.install(|| par_sums_exact(n, t, &mut Vec::new()));
+            for k in 0..2 {
+                assert_eq!(par[k].value().to_bits(), serial[k].to_bits());
+            }
+        }
+        assert_ne!(
+            serial[1].to_bits(),
+            (0..n).map(|k| t(k)[1]).sum::<f64>().to_bits()
+        );
     }
 }

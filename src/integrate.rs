@@ -142,25 +142,32 @@ pub fn predict<const D: usize>(
     continuity: bool,
 ) {
     let n = ps.n;
-    half.v.clear();
-    half.v.extend_from_slice(&ps.v[..n]);
-    half.rho.clear();
-    half.rho.extend_from_slice(&ps.rho[..n]);
-    half.e.clear();
-    half.e.extend_from_slice(&ps.e[..n]);
-    half.s.clear();
-    half.s.extend_from_slice(&ps.s[..n]);
+    // the half-step copies are taken inside the parallel loop (a serial copy was about 1.5 %
+    // of a 2-thread step at 10^5 particles); `resize` allocates only when n grows
+    half.v.resize(n, V::ZERO);
+    half.rho.resize(n, 0.0);
+    half.e.resize(n, 0.0);
+    half.s.resize(n, Sym3::ZERO);
     let (fixed, acc, drho, de, ds, flow) = (&ps.fixed, &ps.a, &ps.drho, &ps.de, &ps.ds, &ps.flow);
     (
-        ps.v[..n].par_iter_mut(),
-        ps.e[..n].par_iter_mut(),
-        ps.rho[..n].par_iter_mut(),
-        ps.s[..n].par_iter_mut(),
+        (
+            ps.v[..n].par_iter_mut(),
+            ps.e[..n].par_iter_mut(),
+            ps.rho[..n].par_iter_mut(),
+            ps.s[..n].par_iter_mut(),
+        ),
+        (
+            half.v.par_iter_mut(),
+            half.e.par_iter_mut(),
+            half.rho.par_iter_mut(),
+            half.s.par_iter_mut(),
+        ),
     )
         .into_par_iter()
         .with_min_len(1024)
         .enumerate()
-        .for_each(|(i, (v, e, rho, s))| {
+        .for_each(|(i, ((v, e, rho, s), (hv, he, hrho, hs)))| {
+            (*hv, *he, *hrho, *hs) = (*v, *e, *rho, *s);
             if !fixed[i] {
                 *v += acc[i] * hdt;
             }

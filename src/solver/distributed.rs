@@ -108,9 +108,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             return;
         };
         self.ps.truncate_ghosts();
-        if d.migrate(&mut self.ps, &work) {
-            self.index_by_id();
-        }
+        d.migrate(&mut self.ps, &work);
         self.lists_valid = false;
     }
 

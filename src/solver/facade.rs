@@ -130,7 +130,6 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Simulation for Solver<D, G, K> {
             }
         }
         self.ps = ps;
-        self.index_by_id();
         self.time = clock.time;
         self.step = clock.step;
         self.dt = clock.dt;

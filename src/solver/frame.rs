@@ -22,7 +22,6 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             + heap_bytes(&self.counts)
             + heap_bytes(&self.live)
             + heap_bytes(&self.keys)
-            + heap_bytes(&self.by_id)
             + self.half.heap_bytes()
     }
 
@@ -42,18 +41,23 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             ..Default::default()
         };
         // exact sums, rounded once: the same bits for any split of the particles
-        let mut acc = [exec::ExactSum::default(); 5];
-        for &i in &self.by_id {
-            let i = i as usize;
-            let v = self.v_now(i);
-            let m = self.ps.m[i];
-            acc[0].add(0.5 * m * v.norm2());
-            acc[1].add(m * self.ps.e[i]);
-            let v3 = v.to3();
-            for k in 0..3 {
-                acc[2 + k].add(m * v3[k]);
-            }
-        }
+        let mut scratch = self.sum_scratch.lock().unwrap_or_else(|e| e.into_inner());
+        let acc = exec::par_sums_exact(
+            self.ps.n,
+            |i| {
+                let v = self.v_now(i);
+                let m = self.ps.m[i];
+                let v3 = v.to3();
+                [
+                    0.5 * m * v.norm2(),
+                    m * self.ps.e[i],
+                    m * v3[0],
+                    m * v3[1],
+                    m * v3[2],
+                ]
+            },
+            &mut scratch,
+        );
         let mut s = [0.0; 5];
         self.exec.sums_exact(&acc, &mut s);
         g.kinetic = s[0];

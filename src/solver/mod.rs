@@ -79,11 +79,10 @@ pub struct Solver<const D: usize, G: Geometry<D>, K: Kernel> {
     energy_scale: f64,
     /// global reductions (one process: the identity)
     exec: Box<dyn Reduce>,
+    /// the accumulators of the parallel exact sums (`exec::par_sums_exact`)
+    sum_scratch: std::sync::Mutex<Vec<exec::ExactSum>>,
     /// the stable keys of the pair-visible particles (neighbour-row order)
     keys: Vec<u64>,
-    /// the owned particles in id order (`by_id[id]` is the index): the sums over particles
-    /// run in this order, whatever the memory order
-    by_id: Vec<u32>,
     grid: CellGrid<D>,
     nl: NeighbourList,
     /// pairs across bodies (contact on)
@@ -174,7 +173,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             energy_scale: 0.0,
             exec: Box::new(Local),
             keys: Vec::new(),
-            by_id: Vec::new(),
+            sum_scratch: Default::default(),
             grid: CellGrid::default(),
             nl: NeighbourList::default(),
             cross: NeighbourList::default(),
@@ -215,24 +214,6 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         let mut order: Vec<u32> = (0..self.ps.n as u32).collect();
         order.sort_by_key(|&i| (keys[i as usize], i));
         self.ps.permute(&order);
-        self.index_by_id();
-    }
-
-    /// `by_id` from the current memory order.
-    fn index_by_id(&mut self) {
-        let n = self.ps.n;
-        if self.domain.is_some() {
-            // a process's ids are a part of the run's
-            self.by_id.clear();
-            self.by_id.extend(0..n as u32);
-            let id = &self.ps.id;
-            self.by_id.sort_unstable_by_key(|&i| id[i as usize]);
-            return;
-        }
-        self.by_id.resize(n, 0);
-        for i in 0..n {
-            self.by_id[self.ps.id[i] as usize] = i as u32;
-        }
     }
 
     /// Pressure, sound speed for owned particles from rho and e.
@@ -592,23 +573,28 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
         self.dt = dt;
         // power of the walls, and of the supports holding fixed particles, at the evaluation state
         // exact sums: the same bits on any number of processes
-        let power = exec::sum_exact(self.by_id.iter().map(|&i| {
-            let i = i as usize;
-            let a = if self.ps.fixed[i] {
-                -self.ps.a[i]
-            } else {
-                self.ps.a_wall[i]
-            };
-            self.ps.m[i] * a.dot(self.ps.v[i])
-        }));
-        let contact_power = if self.settings.contact.is_some() && self.contact.len() == n {
-            exec::sum_exact(self.by_id.iter().map(|&i| {
-                let i = i as usize;
-                self.ps.m[i] * self.contact[i].a_rep.dot(self.ps.v[i])
-            }))
-        } else {
-            exec::ExactSum::default()
-        };
+        let contact_on = self.settings.contact.is_some() && self.contact.len() == n;
+        let scratch = self
+            .sum_scratch
+            .get_mut()
+            .unwrap_or_else(|e| e.into_inner());
+        let [power, contact_power] = exec::par_sums_exact(
+            n,
+            |i| {
+                let a = if self.ps.fixed[i] {
+                    -self.ps.a[i]
+                } else {
+                    self.ps.a_wall[i]
+                };
+                let pc = if contact_on {
+                    self.ps.m[i] * self.contact[i].a_rep.dot(self.ps.v[i])
+                } else {
+                    0.0
+                };
+                [self.ps.m[i] * a.dot(self.ps.v[i]), pc]
+            },
+            scratch,
+        );
         let mut p = [0.0; 2];
         self.exec.sums_exact(&[power, contact_power], &mut p);
         self.wall_work += p[0] * dt;
