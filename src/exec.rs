@@ -178,12 +178,13 @@ impl ExactSum {
 /// indices (two per thread) sums exactly into its own `K` accumulators of `scratch` (kept by
 /// the caller: one accumulator is 17 KB, too large to pass through rayon's reduction on a
 /// worker's stack, and the step allocates nothing), and the chunks merge exactly, so every
-/// value has the same bits for any thread count.
+/// value has the same bits for any thread count. Returns the `K` merged accumulators (in
+/// `scratch`, not copied out).
 pub fn par_sums_exact<const K: usize>(
     n: usize,
     term: impl Fn(usize) -> [f64; K] + Sync,
     scratch: &mut Vec<ExactSum>,
-) -> [ExactSum; K] {
+) -> &[ExactSum] {
     use rayon::prelude::*;
     let chunks = (2 * rayon::current_num_threads()).clamp(1, n.div_ceil(4096).max(1));
     let per = n.div_ceil(chunks);
@@ -203,7 +204,7 @@ pub fn par_sums_exact<const K: usize>(
     for r in rest.chunks(K) {
         first.iter_mut().zip(r).for_each(|(a, b)| a.merge(b));
     }
-    std::array::from_fn(|k| first[k])
+    first
 }
 
 /// The exact sum of the terms (`ExactSum`).
@@ -271,7 +272,8 @@ mod tests {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            let par = pool.install(|| par_sums_exact(n, t, &mut Vec::new()));
+            let mut scratch = Vec::new();
+            let par = pool.install(|| par_sums_exact(n, t, &mut scratch).to_vec());
             for k in 0..2 {
                 assert_eq!(par[k].value().to_bits(), serial[k].to_bits());
             }

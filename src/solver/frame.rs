@@ -59,7 +59,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             &mut scratch,
         );
         let mut s = [0.0; 5];
-        self.exec.sums_exact(&acc, &mut s);
+        self.exec.sums_exact(acc, &mut s);
         g.kinetic = s[0];
         g.internal = s[1];
         g.momentum = [s[2], s[3], s[4]];

@@ -578,7 +578,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             .sum_scratch
             .get_mut()
             .unwrap_or_else(|e| e.into_inner());
-        let [power, contact_power] = exec::par_sums_exact(
+        let power = exec::par_sums_exact(
             n,
             |i| {
                 let a = if self.ps.fixed[i] {
@@ -596,7 +596,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             scratch,
         );
         let mut p = [0.0; 2];
-        self.exec.sums_exact(&[power, contact_power], &mut p);
+        self.exec.sums_exact(power, &mut p);
         self.wall_work += p[0] * dt;
         if self.settings.contact.is_some() {
             self.contact_work += p[1] * dt;
