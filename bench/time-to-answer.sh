@@ -7,14 +7,14 @@
 # Not run by CI.
 #
 #   bash bench/time-to-answer.sh                      # the default spacings
-#   RZ="0.381e-3 0.254e-3" D3="0.381e-3" bash bench/time-to-answer.sh
+#   RZ="0.381e-3 0.254e-3" D3="" bash bench/time-to-answer.sh   # (r, z) only
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 strike="${STRIKE:-$root/target/release/strike}"
 out="${OUT:-/tmp/strike-tta}"
 threads="${THREADS:-1}"
-rz="${RZ:-0.381e-3 0.254e-3 0.1905e-3 0.127e-3}"
-d3="${D3:-0.381e-3 0.3175e-3 0.254e-3}"
+rz="${RZ-0.381e-3 0.254e-3 0.1905e-3 0.127e-3}"
+d3="${D3-0.381e-3 0.3175e-3 0.254e-3}"
 mkdir -p "$out"
 row() {
     local geo=$1 toml=$2 dx=$3 dir="$out/$1-$3"
