@@ -158,8 +158,8 @@ impl<const D: usize> Domain<D> {
 
     /// Send the owned particles outside this process's region to their owners, with every
     /// field, after a rebalance if one is due (`work`: the weight of each owned particle).
-    /// Ghosts must be absent. Returns whether the owned set changed.
-    pub fn migrate(&mut self, ps: &mut Particles<D>, work: &[f64]) -> bool {
+    /// Ghosts must be absent.
+    pub fn migrate(&mut self, ps: &mut Particles<D>, work: &[f64]) {
         self.maybe_rebalance(ps, work);
         let me = self.comm.rank();
         let size = self.comm.size();
@@ -190,7 +190,6 @@ impl<const D: usize> Domain<D> {
         self.sbuf = e.0;
         self.comm
             .all_to_all(&self.sbuf, &self.scounts, &mut self.rbuf, &mut self.rcounts);
-        let moved = self.comm.any(sent > 0 || !self.rbuf.is_empty());
         if sent > 0 {
             ps.select(&keep);
         }
@@ -201,7 +200,6 @@ impl<const D: usize> Domain<D> {
                 self.comm.abort(fatal(&format!("migration message: {err}")));
             }
         }
-        moved
     }
 
     /// Make the halo ghosts (ghosts must be absent): the pair fields of the owned particles

@@ -24,27 +24,26 @@ pub struct Payload {
     pub heat_q: Vec<f64>,
     /// the viscosity switch factor (empty without a switch)
     pub visc_f: Vec<f64>,
-    /// the gradient correction (full correction only)
-    pub corr: Vec<T3>,
+    /// the gradient correction (full correction only; `Some` of an empty column on a rank
+    /// that owns no particle, so that it still takes part in the ghost exchange)
+    pub corr: Option<Vec<T3>>,
     /// the consistent artificial stress's share tensors (that form only)
-    pub share: Vec<T3>,
-    pub(crate) has_corr: bool,
-    pub(crate) has_share: bool,
+    pub share: Option<Vec<T3>>,
 }
 
 impl Payload {
     pub fn corr(&self) -> Option<&[T3]> {
-        self.has_corr.then_some(&self.corr[..])
+        self.corr.as_deref()
     }
     pub fn share(&self) -> Option<&[T3]> {
-        self.has_share.then_some(&self.share[..])
+        self.share.as_deref()
     }
     pub fn heap_bytes(&self) -> usize {
         use crate::particles::heap_bytes;
         heap_bytes(&self.heat_q)
             + heap_bytes(&self.visc_f)
-            + heap_bytes(&self.corr)
-            + heap_bytes(&self.share)
+            + self.corr.as_ref().map_or(0, heap_bytes)
+            + self.share.as_ref().map_or(0, heap_bytes)
     }
 
     /// Fill the payload from the rate pass of the owned particles and give every ghost its
@@ -74,19 +73,19 @@ impl Payload {
         } else {
             self.visc_f.clear();
         }
-        self.has_corr = tensors.corr.is_some();
-        if let Some(c) = &tensors.corr {
-            // a ghost's neighbourhood is its source's mirrored: C_ghost = R C_src R
-            ghosts::sync_t3(&mut self.corr, c.iter().copied(), ps, sources, halo);
-        } else {
-            self.corr.clear();
-        }
-        self.has_share = tensors.share.is_some();
-        if let Some(a) = &tensors.share {
-            // the share tensor of the consistent artificial stress, mirrored the same way
-            ghosts::sync_t3(&mut self.share, a.iter().copied(), ps, sources, halo);
-        } else {
-            self.share.clear();
+        // a ghost's neighbourhood is its source's mirrored: C_ghost = R C_src R, and the share
+        // tensor of the consistent artificial stress the same way
+        for (out, t) in [
+            (&mut self.corr, &tensors.corr),
+            (&mut self.share, &tensors.share),
+        ] {
+            match t {
+                Some(t) => {
+                    let o = out.get_or_insert_with(Vec::new);
+                    ghosts::sync_t3(o, t.iter().copied(), ps, sources, halo);
+                }
+                None => *out = None,
+            }
         }
     }
 }

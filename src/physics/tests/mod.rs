@@ -36,12 +36,10 @@ fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
     let none = RateTensors::default();
     payload.sync::<D, Plane<D>>(ps, rates, &none, &d, &[], &mut crate::ghosts::NoHalo);
     if let Some(c) = corr {
-        payload.corr = c.to_vec();
-        payload.has_corr = true;
+        payload.corr = Some(c.to_vec());
     }
     if let Some(sh) = share {
-        payload.share = sh.to_vec();
-        payload.has_share = true;
+        payload.share = Some(sh.to_vec());
     }
     force_pass::forces::<D, G, K>(ps, nl, rates, diss, &payload, pre, out);
 }
