@@ -129,7 +129,6 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
     pre: &mut Vec<ForcePre>,
     out: &mut Vec<Forces<D>>,
 ) {
-    let (corr, share) = (payload.corr(), payload.share());
     let n = ps.n;
     out.resize(n, Forces::default());
     // per-particle factors of the pair terms, once per particle instead of once per pair (the
@@ -154,7 +153,48 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
                 s_r2,
             };
         });
-    let pre = &pre[..];
+    // the features as constants, so that a run compiles only the pair terms it has
+    let (c, a, h) = (
+        payload.corr.is_some(),
+        diss.art_stress.is_some(),
+        diss.heat.is_some(),
+    );
+    let rows = match (c, a, h) {
+        (false, false, false) => force_rows::<D, G, K, false, false, false>,
+        (false, false, true) => force_rows::<D, G, K, false, false, true>,
+        (false, true, false) => force_rows::<D, G, K, false, true, false>,
+        (false, true, true) => force_rows::<D, G, K, false, true, true>,
+        (true, false, false) => force_rows::<D, G, K, true, false, false>,
+        (true, false, true) => force_rows::<D, G, K, true, false, true>,
+        (true, true, false) => force_rows::<D, G, K, true, true, false>,
+        (true, true, true) => force_rows::<D, G, K, true, true, true>,
+    };
+    rows(ps, nl, rates, diss, payload, pre, out);
+}
+
+/// The rows of the force pass, with the gradient correction (`CORR`), the artificial stress
+/// (`ART`) and the artificial heat (`HEAT`) on or off at compile time.
+#[allow(clippy::too_many_arguments)]
+fn force_rows<
+    const D: usize,
+    G: Geometry<D>,
+    K: Kernel,
+    const CORR: bool,
+    const ART: bool,
+    const HEAT: bool,
+>(
+    ps: &Particles<D>,
+    nl: &NeighbourList,
+    rates: &[Rates<D>],
+    diss: &Dissipation,
+    payload: &Payload,
+    pre: &[ForcePre],
+    out: &mut [Forces<D>],
+) {
+    let corr = if CORR { payload.corr() } else { None };
+    let share = payload.share();
+    let art_stress = if ART { diss.art_stress } else { None };
+    let heat_on = if HEAT { diss.heat } else { None };
     let visc = diss.viscosity;
     // the heat coefficient and the viscosity switch factor of every pair-visible particle
     let (heat_q, visc_f) = (&payload.heat_q[..], &payload.visc_f[..]);
@@ -173,7 +213,7 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
                 s_r2: si,
             } = pre[i];
             let ri = ps.r[i];
-            let qi = if diss.heat.is_some() { heat_q[i] } else { 0.0 };
+            let qi = if heat_on.is_some() { heat_q[i] } else { 0.0 };
             let mut a = V::<D>::ZERO;
             let mut de = 0.0;
             let mut heat = 0.0;
@@ -243,7 +283,7 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
                 // artificial stress (R_i + R_j) f^n, kept apart for its work term
                 let mut rf = Sym3::ZERO;
                 let mut with_rf = false;
-                if let Some(ast) = diss.art_stress {
+                if let Some(ast) = art_stress {
                     let rsum = ri.add(&ps.r[j]);
                     if rsum.0.iter().any(|&x| x != 0.0) {
                         let dpij = 0.5 * (ps.dp[i] + ps.dp[j]);
@@ -290,7 +330,7 @@ pub fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
                 // contact of two materials e jumps at equal pressure (a steel flyer on aluminium
                 // at 5 km/s: 1.9 against 6.5 MJ/kg), and conducting it toward equal e cooled the
                 // aluminium's interface particle into the EOS's collapsing branch (issue 23)
-                if diss.heat.is_some() && ps.mat[i] == ps.mat[j] {
+                if heat_on.is_some() && ps.mat[i] == ps.mat[j] {
                     let qbar = 0.5 * (qi + heat_q[j]);
                     heat += heat::pair_term(mj, qbar, rhobar, r2, hbar, ps.e[i], ps.e[j], xij, g);
                 }
