@@ -65,10 +65,12 @@ pub fn split(nl: &NeighbourList, body: &[u32]) -> (NeighbourList, NeighbourList)
     let mut same = NeighbourList {
         start: Vec::with_capacity(rows + 1),
         idx: Vec::with_capacity(nl.total()),
+        twin: Vec::new(),
     };
     let mut cross = NeighbourList {
         start: Vec::with_capacity(rows + 1),
         idx: Vec::new(),
+        twin: Vec::new(),
     };
     same.start.push(0);
     cross.start.push(0);

@@ -25,6 +25,36 @@ pub fn within(support: f64, hi: f64, hj: f64, r2: f64) -> bool {
 pub struct NeighbourList {
     pub start: Vec<usize>,
     pub idx: Vec<u32>,
+    /// for each entry (i, j) with j owned, the offset in row j of the entry (j, i) of the same
+    /// pair ([`NO_TWIN`] for ghosts); empty until [`NeighbourList::link_twins`], so that a pass
+    /// can take the pair once for both particles
+    pub twin: Vec<u16>,
+}
+
+/// The twin of an entry whose partner has no row (a ghost), or whose pair is not in that row.
+pub const NO_TWIN: u16 = u16::MAX;
+
+/// Call `f(i, out_i)` for every row i, with `out_i` the row's part of `out` (one value per
+/// entry), in parallel over fixed chunks of rows.
+fn for_row_chunks<T: Send, F: Fn(usize, &mut [T]) + Sync>(start: &[usize], out: &mut [T], f: F) {
+    const CHUNK: usize = 512;
+    let n = start.len().saturating_sub(1);
+    let mut parts: Vec<&mut [T]> = Vec::with_capacity(n.div_ceil(CHUNK));
+    let mut rest: &mut [T] = out;
+    let mut at = 0;
+    for c in 0..n.div_ceil(CHUNK) {
+        let end = start[((c + 1) * CHUNK).min(n)];
+        let (a, b) = std::mem::take(&mut rest).split_at_mut(end - at);
+        parts.push(a);
+        rest = b;
+        at = end;
+    }
+    parts.into_par_iter().enumerate().for_each(|(c, part)| {
+        let base = start[c * CHUNK];
+        for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+            f(i, &mut part[start[i] - base..start[i + 1] - base]);
+        }
+    });
 }
 
 impl NeighbourList {
@@ -37,7 +67,7 @@ impl NeighbourList {
     }
     /// Heap bytes of the list's allocations.
     pub fn heap_bytes(&self) -> usize {
-        heap_bytes(&self.start) + heap_bytes(&self.idx)
+        heap_bytes(&self.start) + heap_bytes(&self.idx) + heap_bytes(&self.twin)
     }
     pub fn is_empty(&self) -> bool {
         self.len() == 0
@@ -49,30 +79,61 @@ impl NeighbourList {
     pub fn total(&self) -> usize {
         self.idx.len()
     }
+    /// Whether every entry knows its twin (`link_twins` ran on these rows).
+    pub fn linked(&self) -> bool {
+        self.twin.len() == self.idx.len() && !self.idx.is_empty()
+    }
+    /// Link each entry (i, j) of an owned partner j to the entry (j, i) of row j, found by
+    /// bisection over the row's `key` order (the order of `order_rows`; ascending j gives it
+    /// for the identity key), as its offset in row j. An entry whose twin is missing gets
+    /// [`NO_TWIN`], and so does that pair's other entry, if any: such pairs stay evaluated from
+    /// both sides.
+    pub fn link_twins(&mut self, key: &[u64]) {
+        let n = self.len();
+        let (start, idx) = (&self.start[..], &self.idx[..]);
+        let mut first = vec![NO_TWIN; idx.len()];
+        for_row_chunks(start, &mut first, |i, row_out| {
+            for (k, out) in row_out.iter_mut().enumerate() {
+                let j = idx[start[i] + k] as usize;
+                if j >= n {
+                    continue;
+                }
+                let row = &idx[start[j]..start[j + 1]];
+                if let Ok(off) = row.binary_search_by_key(&key[i], |&m| key[m as usize]) {
+                    if off < NO_TWIN as usize {
+                        *out = off as u16;
+                    }
+                }
+            }
+        });
+        // only mutual links count (a list whose rows are not symmetric, or not in key order,
+        // keeps those pairs evaluated from both sides)
+        let mut twin = std::mem::take(&mut self.twin);
+        twin.clear();
+        twin.resize(idx.len(), NO_TWIN);
+        for_row_chunks(start, &mut twin, |i, row_out| {
+            for (k, out) in row_out.iter_mut().enumerate() {
+                let e = start[i] + k;
+                let off = first[e];
+                if off == NO_TWIN {
+                    continue;
+                }
+                let j = idx[e] as usize;
+                if start[j] + (off as usize) < start[j + 1]
+                    && first[start[j] + off as usize] as usize == k
+                {
+                    *out = off;
+                }
+            }
+        });
+        self.twin = twin;
+    }
     /// Order every row by `key` (one value per pair-visible particle, all distinct), so that the
     /// sums over a row do not depend on where the particles sit in memory: with stable ids as
     /// keys, not on the locality sorting, the thread count or (later) the domain decomposition.
     pub fn order_rows(&mut self, key: &[u64]) {
-        const CHUNK: usize = 512;
-        let n = self.len();
-        let start = &self.start;
-        // disjoint ranges of CHUNK rows each, sorted in parallel
-        let mut parts: Vec<&mut [u32]> = Vec::with_capacity(n.div_ceil(CHUNK));
-        let mut rest: &mut [u32] = &mut self.idx[..];
-        let mut at = 0;
-        for c in 0..n.div_ceil(CHUNK) {
-            let end = start[((c + 1) * CHUNK).min(n)];
-            let (a, b) = std::mem::take(&mut rest).split_at_mut(end - at);
-            parts.push(a);
-            rest = b;
-            at = end;
-        }
-        parts.into_par_iter().enumerate().for_each(|(c, part)| {
-            let base = start[c * CHUNK];
-            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                part[start[i] - base..start[i + 1] - base]
-                    .sort_unstable_by_key(|&j| key[j as usize]);
-            }
+        for_row_chunks(&self.start, &mut self.idx, |_, row| {
+            row.sort_unstable_by_key(|&j| key[j as usize])
         });
     }
     fn from_rows(rows: Vec<Vec<u32>>) -> Self {
@@ -84,7 +145,11 @@ impl NeighbourList {
             idx.extend_from_slice(&r);
             start.push(idx.len());
         }
-        NeighbourList { start, idx }
+        NeighbourList {
+            start,
+            idx,
+            twin: Vec::new(),
+        }
     }
 }
 
@@ -295,6 +360,7 @@ pub fn cell_list<const D: usize>(
     let mut nl = NeighbourList {
         start: Vec::with_capacity(n_owned + 1),
         idx: Vec::with_capacity(total),
+        twin: Vec::new(),
     };
     nl.start.push(0);
     for (idx, counts) in chunks {
@@ -361,6 +427,55 @@ mod tests {
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
         (*seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Every entry with an owned partner is linked to the entry of the same pair in the
+    /// partner's row, in key order; a pair found in one row only stays unlinked on both sides.
+    #[test]
+    fn twins_link_both_entries_of_a_pair() {
+        let mut seed = 7;
+        let x: Vec<V<2>> = (0..300)
+            .map(|_| V([lcg(&mut seed), lcg(&mut seed)]))
+            .collect();
+        let h = vec![0.06; x.len()];
+        let n_owned = 250; // the last 50 stand for ghosts (no rows)
+        let mut nl = all_pair(&x, &h, n_owned, 2.0);
+        // rows in a key order other than the index order
+        let key: Vec<u64> = (0..x.len() as u64).map(|k| (k * 7919) % 1009).collect();
+        nl.order_rows(&key);
+        nl.link_twins(&key);
+        assert!(nl.linked());
+        let mut linked = 0;
+        for i in 0..n_owned {
+            for e in nl.start[i]..nl.start[i + 1] {
+                let j = nl.idx[e] as usize;
+                let off = nl.twin[e];
+                if j >= n_owned {
+                    assert_eq!(off, NO_TWIN);
+                    continue;
+                }
+                assert_ne!(off, NO_TWIN, "owned pair ({i}, {j}) unlinked");
+                assert_eq!(nl.idx[nl.start[j] + off as usize] as usize, i);
+                linked += 1;
+            }
+        }
+        assert!(linked > 1000, "{linked}");
+        // drop one entry (i, j) from row i: (j, i) of row j loses its twin
+        let (i, e) = (10, nl.start[10]);
+        let j = nl.idx[e] as usize;
+        assert!(j < n_owned);
+        let rows: Vec<Vec<u32>> = (0..n_owned)
+            .map(|r| {
+                let row = nl.of(r).iter().copied();
+                row.filter(|&m| !(r == i && m as usize == j)).collect()
+            })
+            .collect();
+        let mut cut = NeighbourList::from_rows(rows);
+        cut.link_twins(&key);
+        let at = cut.of(j).iter().position(|&m| m as usize == i).unwrap();
+        assert_eq!(cut.twin[cut.start[j] + at], NO_TWIN);
+        let linked_cut = cut.twin.iter().filter(|&&t| t != NO_TWIN).count();
+        assert_eq!(linked_cut, linked - 2);
     }
 
     fn compare<const D: usize>(x: &[V<D>], h: &[f64], n_owned: usize) {

@@ -124,6 +124,25 @@ impl<const D: usize> PairGeom<D> {
     }
 }
 
+/// Whether x_ij lies within the support of the pair's ellipse, |G_ij x_ij| < support.
+#[inline(always)]
+fn ellipse<const D: usize, K: Kernel>(gi: &Sym3, gj: &Sym3, xij: &V<D>) -> bool {
+    let g = pair_tensor::<D>(gi, gj);
+    // (a NaN distance is kept, as the search keeps it)
+    !(mul::<D>(&g, xij).norm2() >= K::SUPPORT * K::SUPPORT)
+}
+
+/// [`ellipse`] of the pair (i, j) of anisotropic smoothing, the second test of [`in_range`].
+#[inline(always)]
+pub fn in_ellipse<const D: usize, K: Kernel>(
+    ps: &Particles<D>,
+    i: usize,
+    j: usize,
+    xij: &V<D>,
+) -> bool {
+    ellipse::<D, K>(&ps.hg[i], &ps.hg[j], xij)
+}
+
 /// The neighbours of particle i in `nl` within the kernel support (h_i + h_j)/2, in row order;
 /// with anisotropic smoothing within the pair's ellipse |G_ij x| < support (h, the longest
 /// axis, bounds it: the ellipse lies inside the circle).
@@ -180,11 +199,8 @@ impl<const D: usize, K: Kernel> Iterator for InRange<'_, D, K> {
             let r2 = xij.norm2();
             // a Verlet list holds skin candidates: only the pairs in range count
             if within(K::SUPPORT, self.hi, self.h[j], r2) {
-                if !self.hg.is_empty() {
-                    let g = pair_tensor::<D>(&self.hg[self.i], &self.hg[j]);
-                    if mul::<D>(&g, &xij).norm2() >= K::SUPPORT * K::SUPPORT {
-                        continue;
-                    }
+                if !self.hg.is_empty() && !ellipse::<D, K>(&self.hg[self.i], &self.hg[j], &xij) {
+                    continue;
                 }
                 return Some(Pair { j, xij, r2 });
             }

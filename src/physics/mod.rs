@@ -16,7 +16,7 @@ pub mod xsph;
 pub use artificial_stress::{artificial_stress_tensor, ArtificialStress, ArtificialStressForm};
 pub use correction::{invert_block, Correction};
 pub use density::summation_density;
-pub use force_pass::{forces, ForcePre, Forces, Payload};
+pub use force_pass::{forces, forces_tiled, ForcePre, ForceScratch, Forces, Payload};
 pub use heat::Heat;
 pub use rate_pass::{rates, RateTensors, Rates};
 pub use viscosity::{pi_ij, Viscosity, ViscositySwitch};

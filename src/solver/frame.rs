@@ -16,7 +16,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             + self.rate_tensors.heap_bytes()
             + self.payload.heap_bytes()
             + heap_bytes(&self.forces)
-            + heap_bytes(&self.force_pre)
+            + self.force_scratch.heap_bytes()
             + heap_bytes(&self.x_build)
             + heap_bytes(&self.h_build)
             + heap_bytes(&self.counts)

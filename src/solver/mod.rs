@@ -94,7 +94,7 @@ pub struct Solver<const D: usize, G: Geometry<D>, K: Kernel> {
     /// what the force pass reads of the rate pass on ghosts too
     payload: Payload,
     forces: Vec<Forces<D>>,
-    force_pre: Vec<physics::ForcePre>,
+    force_scratch: physics::ForceScratch<D>,
     /// the Verlet lists: false forces a rebuild at the next evaluation
     lists_valid: bool,
     /// owned positions, smoothing lengths and planes at the last rebuild
@@ -186,7 +186,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             rate_tensors: Default::default(),
             payload: Payload::default(),
             forces: Vec::new(),
-            force_pre: Vec::new(),
+            force_scratch: Default::default(),
             lists_valid: false,
             x_build: Vec::new(),
             h_build: Vec::new(),
@@ -313,6 +313,12 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             self.nl = same;
             self.cross = cross;
         }
+        // each entry's twin in its partner's row, so that the force pass takes a pair once:
+        // with a skin, where a list serves many steps (its bisections cost about a sixth of a
+        // 3D step, more than the pass saves when lists are built every step)
+        if skin > 0.0 {
+            self.nl.link_twins(&self.keys);
+        }
         self.rebuilds += 1;
         self.lists_valid = skin > 0.0;
         if skin > 0.0 {
@@ -398,7 +404,7 @@ impl<const D: usize, G: Geometry<D>, K: Kernel> Solver<D, G, K> {
             &self.rates,
             &self.settings.dissipation,
             &self.payload,
-            &mut self.force_pre,
+            &mut self.force_scratch,
             &mut self.forces,
         );
         let n = self.ps.n;

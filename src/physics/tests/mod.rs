@@ -12,6 +12,7 @@ use crate::particles::Particles;
 
 mod by_hand;
 mod conservation;
+mod pair_once;
 
 /// The force pass with its payload made from `rates`: heat and switch factors synchronised to
 /// the ghosts, the correction and share tensors as given (covering the ghosts).
@@ -41,7 +42,14 @@ fn forces<const D: usize, G: Geometry<D>, K: Kernel>(
     if let Some(sh) = share {
         payload.share = Some(sh.to_vec());
     }
-    force_pass::forces::<D, G, K>(ps, nl, rates, diss, &payload, pre, out);
+    // rows linked as the solver links them, so that the pairs are taken once
+    let mut nl = nl.clone();
+    let ids: Vec<u64> = (0..ps.x.len() as u64).collect();
+    nl.link_twins(&ids);
+    let mut scratch = ForceScratch::default();
+    scratch.pre = std::mem::take(pre);
+    force_pass::forces::<D, G, K>(ps, &nl, rates, diss, &payload, &mut scratch, out);
+    *pre = scratch.pre;
 }
 
 /// The rate pass with the materials' plain parameters; its tensors (correction, share) returned.
