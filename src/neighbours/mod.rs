@@ -119,9 +119,7 @@ impl NeighbourList {
                     continue;
                 }
                 let j = idx[e] as usize;
-                if start[j] + (off as usize) < start[j + 1]
-                    && first[start[j] + off as usize] as usize == k
-                {
+                if first[start[j] + off as usize] as usize == k {
                     *out = off;
                 }
             }

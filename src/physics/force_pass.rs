@@ -594,9 +594,9 @@ fn force_rows<
     let cx = Ctx {
         ps,
         pre,
-        corr: if CORR { payload.corr() } else { None },
+        corr: payload.corr(),
         share: payload.share(),
-        art_stress: if ART { diss.art_stress } else { None },
+        art_stress: diss.art_stress,
         visc: diss.viscosity,
         heat_q: &payload.heat_q[..],
         visc_f: &payload.visc_f[..],

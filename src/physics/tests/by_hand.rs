@@ -122,19 +122,8 @@ fn artificial_heat_by_hand_within_and_across_materials() {
 /// Mirror ghosts of the axis r = 0 for `ps`, then the rate and force passes (axisymmetric,
 /// all-pair lists, viscosity and heat) with the given axial pair force across the axis.
 fn axis_passes_with(ps: &mut Particles<2>, mats: &[Material], axis: AxisForce) -> Vec<Forces<2>> {
-    use crate::boundary::{Plane, Slip, WallKind};
-    let mirror = Plane {
-        point: V([0.0, 0.0]),
-        normal: V([1.0, 0.0]),
-        kind: WallKind::Ghost,
-        slip: Slip::Free,
-        repulsion: None,
-        is_wall: false,
-        unilateral: false,
-        friction: 0.0,
-    };
     let hmax = crate::exec::max_of(&ps.h[..ps.n]);
-    crate::ghosts::make(ps, &[mirror], 2.0, hmax, 0.0);
+    crate::ghosts::make(ps, &Axisymmetric::own_planes(), 2.0, hmax, 0.0);
     let nl = crate::neighbours::all_pair(&ps.x, &ps.h, ps.n, 2.0);
     let d = Dissipation { axis, ..diss() };
     let mut r = Vec::new();

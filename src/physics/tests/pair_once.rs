@@ -114,20 +114,9 @@ fn pairs_taken_once_keep_the_bits_cartesian() {
 /// axial force, whose pairs with the images stay evaluated from each side.
 #[test]
 fn pairs_taken_once_keep_the_bits_axisymmetric() {
-    use crate::boundary::{Plane, Slip, WallKind};
     let (mut ps, mats) = jittered(6, 10, 1e-3, 0.0);
-    let mirror = Plane {
-        point: V([0.0, 0.0]),
-        normal: V([1.0, 0.0]),
-        kind: WallKind::Ghost,
-        slip: Slip::Free,
-        repulsion: None,
-        is_wall: false,
-        unilateral: false,
-        friction: 0.0,
-    };
     let hmax = crate::exec::max_of(&ps.h[..ps.n]);
-    crate::ghosts::make(&mut ps, &[mirror], 2.0, hmax, 0.0);
+    crate::ghosts::make(&mut ps, &Axisymmetric::own_planes(), 2.0, hmax, 0.0);
     assert!(ps.x.len() > ps.n);
     for axis in [AxisForce::Adjoint, AxisForce::Consistent] {
         let d = Dissipation { axis, ..diss() };
