@@ -5,6 +5,7 @@
 //! helpers they share in `common` (and those of the Taylor bars in `taylor`).
 
 mod armco;
+mod axis_expansion;
 mod common;
 mod elastic_wave;
 mod flyer_hel;

@@ -67,6 +67,11 @@ pub(super) fn all() -> Vec<Rung> {
             run: super::rings::rings,
         },
         Rung {
+            id: "axis-expansion",
+            description: "(r, z) axis: a gas cylinder in homologous expansion coasts (v_r = a r)",
+            run: super::axis_expansion::axis_expansion,
+        },
+        Rung {
             id: "taylor-42crmo4-rz",
             description: "Taylor bar, 42CrMo4, axisymmetric, against finite elements",
             run: super::taylor_42crmo4::taylor_42crmo4,
