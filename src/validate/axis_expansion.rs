@@ -12,9 +12,6 @@ use std::path::Path;
 
 const ID: &str = "axis-expansion";
 
-/// The expansion rate of the scenario's `velocity_gradient` (1/s).
-const A: f64 = 1e5;
-
 /// Mean v_r / (a r0) over each column of particles (by initial radius, column k at (k + 1/2)
 /// dx), for the first `n` columns.
 pub(super) fn column_ratios(r0: &[f64], vr: &[f64], dx: f64, a: f64, n: usize) -> Vec<f64> {
@@ -39,6 +36,14 @@ pub(super) fn axis_expansion(quick: bool, out: Option<&Path>) -> Result<Vec<Rung
         if quick { 1.0 } else { 0.5 },
     )?;
     let dx = sc.bodies[0].spacing;
+    // the expansion rate a of v_r = a r, the scenario's velocity_gradient (1/s)
+    let a = sc.bodies[0]
+        .velocity_gradient
+        .first()
+        .and_then(|row| row.first())
+        .copied()
+        .filter(|a| *a > 0.0)
+        .ok_or("axis-expansion: no expanding velocity_gradient")?;
     let start = initial_frame(&sc)?;
     let res = run_rung(&sc, out)?;
     let end = &res.final_frame;
@@ -47,7 +52,7 @@ pub(super) fn axis_expansion(quick: bool, out: Option<&Path>) -> Result<Vec<Rung
         return Err("the final frame does not match the initial particles".into());
     }
     let r0: Vec<f64> = start.positions.iter().map(|p| p[0]).collect();
-    let ratio = column_ratios(&r0, &vr, dx, A, 20);
+    let ratio = column_ratios(&r0, &vr, dx, a, 20);
     if ratio.iter().any(|x| !x.is_finite()) {
         return Err("a column of the cylinder is empty".into());
     }
