@@ -84,11 +84,7 @@ pub(super) fn hvi_tillotson(quick: bool, out: Option<&Path>) -> Result<Vec<RungR
                 0.10,
                 "-",
             );
-            rows.push(if what == "plane strain" {
-                r.known_issue()
-            } else {
-                r
-            });
+            rows.push(r.known_issue_if(what == "plane strain"));
             rows.push(
                 RungResult::relative(
                     ID,

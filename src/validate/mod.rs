@@ -99,8 +99,12 @@ impl RungResult {
         }
     }
     /// Mark a figure as a documented, known gap.
-    pub fn known_issue(mut self) -> Self {
-        self.known_issue = true;
+    pub fn known_issue(self) -> Self {
+        self.known_issue_if(true)
+    }
+    /// [`RungResult::known_issue`] where `known` holds (a gap at one resolution only, say).
+    pub fn known_issue_if(mut self, known: bool) -> Self {
+        self.known_issue |= known;
         self
     }
     /// Whether this row makes the ladder fail.

@@ -43,7 +43,6 @@ fn taylor_42crmo4_rung(
     let sc = load(text, file, factor)?;
     let res = run_rung(&sc, out)?;
     let (lf, dm, eps, t) = taylor_figures(&res)?;
-    let mark = |r: RungResult, k: bool| if k { r.known_issue() } else { r };
     let (lf_fe, dm_fe) = (26.54e-3, 11.15e-3);
     let mut rows = match checks.guard {
         Some((lf_own, dm_own)) => vec![
@@ -83,21 +82,17 @@ fn taylor_42crmo4_rung(
             ),
         ],
         None => vec![
-            mark(
-                RungResult::relative(id, "final length Lf (FE)", lf, lf_fe, checks.lf_tol, "m"),
-                checks.known.0,
-            ),
-            mark(
-                RungResult::relative(
-                    id,
-                    "impact-face diameter (FE)",
-                    dm,
-                    dm_fe,
-                    checks.dm_tol,
-                    "m",
-                ),
-                checks.known.1,
-            ),
+            RungResult::relative(id, "final length Lf (FE)", lf, lf_fe, checks.lf_tol, "m")
+                .known_issue_if(checks.known.0),
+            RungResult::relative(
+                id,
+                "impact-face diameter (FE)",
+                dm,
+                dm_fe,
+                checks.dm_tol,
+                "m",
+            )
+            .known_issue_if(checks.known.1),
         ],
     };
     if let (None, Some((name, (lf_o, dm_o)))) = (checks.guard, checks.against) {

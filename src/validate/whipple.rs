@@ -94,27 +94,21 @@ pub(super) fn whipple(quick: bool, out: Option<&Path>) -> Result<Vec<RungResult>
     let mut rows = vec![
         end_time_row(ID, "whipple", dx_mm, &res, end, 1e-12 * end),
         energy_drift_row(ID, "relative energy drift", &res, 1e-3),
-        {
-            let row = RungResult::new(
-                ID,
-                &format!(
-                    "rear wall perforated by the {:.3} mm sphere (dx {dx_mm:.2} mm; tests: yes)",
-                    d_p * 1e3
-                ),
-                perforated,
-                1.0,
-                0.0,
-                "-",
-                Check::AtLeast,
-            );
-            // at dx 0.25 mm the wall holds with the consistent axis force (docs/validation.md,
-            // "Whipple shield"); the quick run perforates and stays a check
-            if quick {
-                row
-            } else {
-                row.known_issue()
-            }
-        },
+        // at dx 0.25 mm the wall holds with the consistent axis force (docs/validation.md,
+        // "Whipple shield"); the quick run perforates and stays a check
+        RungResult::new(
+            ID,
+            &format!(
+                "rear wall perforated by the {:.3} mm sphere (dx {dx_mm:.2} mm; tests: yes)",
+                d_p * 1e3
+            ),
+            perforated,
+            1.0,
+            0.0,
+            "-",
+            Check::AtLeast,
+        )
+        .known_issue_if(!quick),
         RungResult::new(
             ID,
             &format!("bumper hole diameter (dx {dx_mm:.2} mm)"),
