@@ -17,21 +17,41 @@ import os
 import re
 import struct
 import sys
+import zlib
 
 import numpy as np
 
 TYPES = {"Float64": "<f8", "Float32": "<f4", "Int64": "<i8", "Int32": "<i4", "UInt32": "<u4", "UInt8": "u1"}
 
 
+def inflate(data):
+    """A vtkZLibDataCompressor array: a base64 header (u64 block count, block size, last block's
+    size, each block's compressed size), then the base64 of the deflated blocks."""
+    nblocks = struct.unpack("<Q", base64.b64decode(data[:12])[:8])[0]
+    head_len = 4 * -(-8 * (3 + nblocks) // 3)
+    head = struct.unpack("<%dQ" % (3 + nblocks), base64.b64decode(data[:head_len]))
+    blob = base64.b64decode(data[head_len:])
+    out, at = [], 0
+    for size in head[3:]:
+        out.append(zlib.decompress(blob[at : at + size]))
+        at += size
+    return b"".join(out)
+
+
 def read_vtu(path):
-    """Every inline base64 DataArray of a .vtu file (strike's binary encoding with a u64 size)."""
+    """Every inline base64 DataArray of a .vtu file, raw (a u64 byte count, then the bytes) or
+    zlib-compressed (`vtu = "zlib"`, the default from 50 000 particles)."""
     text = open(path).read()
+    zlibbed = 'compressor="vtkZLibDataCompressor"' in text[:400]
     out = {}
     pat = r'<DataArray type="(\w+)" Name="(\w+)"(?: NumberOfComponents="(\d+)")?[^>]*>\s*([^<]*)</DataArray>'
     for kind, name, comps, data in re.findall(pat, text):
-        raw = base64.b64decode(data.strip())
-        size = struct.unpack("<Q", raw[:8])[0]
-        a = np.frombuffer(raw[8 : 8 + size], dtype=TYPES[kind])
+        if zlibbed:
+            raw = inflate(data.strip())
+        else:
+            raw = base64.b64decode(data.strip())
+            raw = raw[8 : 8 + struct.unpack("<Q", raw[:8])[0]]
+        a = np.frombuffer(raw, dtype=TYPES[kind])
         out[name] = a.reshape(-1, int(comps)) if comps else a
     return out
 
