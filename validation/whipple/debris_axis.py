@@ -76,8 +76,9 @@ def main(dirs):
     bands = [0.0, 0.5, 1.0, 1.5, 2.5, 4.0, 6.0]
     for d in dirs:
         print("%s" % d)
+        snaps = {k: snapshot(d, k) for k in (3, 4, 8)}  # each file read once
         for k in (3, 8):
-            r, z, _, vz, _, _ = snapshot(d, k)
+            r, z, _, vz, _, _ = snaps[k]
             row = []
             for b0, b1 in zip(bands[:-1], bands[1:]):
                 s = (r >= b0 * 1e-3) & (r < b1 * 1e-3)
@@ -88,10 +89,10 @@ def main(dirs):
                     row.append("       -       ")
             print("  front at %d us, bands %s mm: %s" % (k, bands, " | ".join(row)))
         for k in (4, 8):
-            r, _, _, _, m, body = snapshot(d, k)
+            r, _, _, _, m, body = snaps[k]
             dens = [m[(body == 0) & (r < R * 1e-3)].sum() * 1e6 / (np.pi * R * R) for R in (1.0, 2.0)]
             print("  sphere within 1 / 2 mm at %d us: %.2f / %.2f mg/mm^2" % (k, dens[0], dens[1]))
-        r, _, vr, _, m, body = snapshot(d, 4)
+        r, _, vr, _, m, body = snaps[4]
         row = []
         for b0, b1 in zip([0, 1, 2, 3, 4], [1, 2, 3, 4, 6]):
             s = (body == 0) & (r >= b0 * 1e-3) & (r < b1 * 1e-3)
