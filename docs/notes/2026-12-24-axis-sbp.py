@@ -21,14 +21,29 @@ def g(dr):
     return tot
 G=np.array([[g(r[k]-r[l]) for l in range(N)] for k in range(N)])   # real pairs
 Gi=np.array([[g(r[k]+r[l]) for l in range(N)] for k in range(N)])  # image pairs (x_k - x_l' = r_k + r_l)
-def Dmat(c,H):
+ONES=np.ones((N,N))
+def Dmat(c,H,cr=ONES):
+    """c: factors on the image pairs, cr: on the real pairs (row k, partner l), H: hoop factors."""
     D=np.zeros((N,N))
     for k in range(N):
         for l in range(N):
-            if l!=k: D[k,l]+=G[k,l]; D[k,k]-=G[k,l]   # A g (v_l - v_k)
+            if l!=k: D[k,l]+=cr[k,l]*G[k,l]; D[k,k]-=cr[k,l]*G[k,l]   # A g (v_l - v_k)
             D[k,l]+=-c[k,l]*Gi[k,l]; D[k,k]-=c[k,l]*Gi[k,l]  # A c g (-v_l - v_k)
         D[k,k]+=H[k]
     return D
+def fit(res,x0,iters=1,eps=1.0):
+    """Least-squares Gauss-Newton steps on res(x), Jacobian by differences of step eps."""
+    x=x0.copy()
+    for _ in range(iters):
+        r0=res(x)
+        J=np.array([(res(x+eps*np.eye(len(x))[i])-r0)/eps for i in range(len(x))]).T
+        x=x+np.linalg.lstsq(J,-r0,rcond=None)[0]
+    return x
+def sym(pairs,x):
+    """An N x N factor matrix of ones with the symmetric entries (k, l) set from x."""
+    m=np.ones((N,N))
+    for (k,l),v in zip(pairs,x): m[k,l]=v; m[l,k]=v
+    return m
 c=np.ones((N,N)); H=1/r
 D=Dmat(c,H)
 print("main, H=1/r: D r/2 :", np.round((D@r)[:5]/2,4))
@@ -38,67 +53,33 @@ D0=Dmat(c,np.zeros(N)); kap_r=-(D0.T@r)  # the hoop factor H_m that balances: H_
 print("kappa r (main):", np.round(kap_r[:5],4))
 beta=1.0105
 Hb=beta/r
-def resid(c):
-    D=Dmat(c,Hb)
-    return np.concatenate([(D@r)[:8]-2*beta, (D.T@r)[:8]/r[:8]])
+def resid(c,cr=ONES,K=8):
+    D=Dmat(c,Hb,cr)
+    return np.concatenate([(D@r)[:K]-2*beta, (D.T@r)[:K]/r[:K]])
 for M in (1,2,3,4,5):
     idx=[(k,l) for k in range(M) for l in range(k,M)]
-    def cof(x):
-        c=np.ones((N,N))
-        for (k,l),v in zip(idx,x): c[k,l]=v; c[l,k]=v
-        return c
-    x0=np.ones(len(idx)); r0=resid(cof(x0))
-    J=np.array([resid(cof(x0+np.eye(len(idx))[i]))-r0 for i in range(len(idx))]).T
-    x=x0+np.linalg.lstsq(J,-r0,rcond=None)[0]
-    print("M",M,"unknowns",len(idx),"resid max",np.abs(resid(cof(x))).max(), "c:",np.round(x,3))
-print("main resid", np.round(resid(np.ones((N,N))),4))
+    res=lambda x: resid(sym(idx,x))
+    x=fit(res,np.ones(len(idx)))
+    print("M",M,"unknowns",len(idx),"resid max",np.abs(res(x)).max(), "c:",np.round(x,3))
+print("main resid", np.round(resid(ONES),4))
 print("--- real and image pair factors")
-def Dmat2(c,cr,H):
-    D=np.zeros((N,N))
-    for k in range(N):
-        for l in range(N):
-            if l!=k: D[k,l]+=cr[k,l]*G[k,l]; D[k,k]-=cr[k,l]*G[k,l]
-            D[k,l]+=-c[k,l]*Gi[k,l]; D[k,k]-=c[k,l]*Gi[k,l]
-        D[k,k]+=H[k]
-    return D
-def resid2(c,cr):
-    D=Dmat2(c,cr,Hb)
-    return np.concatenate([(D@r)[:10]-2*beta, (D.T@r)[:10]/r[:10]])
 for M in (2,3,4,5):
-    idx=[('i',k,l) for k in range(2) for l in range(k,2)]+[('r',k,l) for k in range(M) for l in range(k+1,M+3)]
-    def cof(x):
-        c=np.ones((N,N)); cr=np.ones((N,N))
-        for (t,k,l),v in zip(idx,x):
-            m=c if t=='i' else cr
-            m[k,l]=v; m[l,k]=v
-        return c,cr
-    x0=np.ones(len(idx)); r0=resid2(*cof(x0))
-    J=np.array([resid2(*cof(x0+np.eye(len(idx))[i]))-r0 for i in range(len(idx))]).T
-    # minimum-norm change that zeroes the residual
-    dxv=np.linalg.lstsq(J,-r0,rcond=None)[0]
-    x=x0+dxv
-    print("M",M,"unknowns",len(idx),"resid max %.2e"%np.abs(resid2(*cof(x))).max(), "max |c-1| %.3f"%np.abs(dxv).max())
+    ii=[(k,l) for k in range(2) for l in range(k,2)]
+    ir=[(k,l) for k in range(M) for l in range(k+1,M+3)]
+    res=lambda x: resid(sym(ii,x[:len(ii)]),sym(ir,x[len(ii):]),K=10)
+    x=fit(res,np.ones(len(ii)+len(ir)))
+    idx=[('i',)+p for p in ii]+[('r',)+p for p in ir]
+    print("M",M,"unknowns",len(idx),"resid max %.2e"%np.abs(res(x)).max(), "max |c-1| %.3f"%np.abs(x-1).max())
     print("  ", [(t,k,l,round(v,3)) for (t,k,l),v in zip(idx,x) if abs(v-1)>0.01])
 print("--- per-row real factor w_k, image pair factors c, H = beta/r")
-def Lmat(w,c):
-    L=np.zeros((N,N))
-    for k in range(N):
-        for l in range(N):
-            if l!=k: L[k,l]+=w[k]*G[k,l]; L[k,k]-=w[k]*G[k,l]
-            L[k,l]+=-c[k,l]*Gi[k,l]; L[k,k]-=c[k,l]*Gi[k,l]
-    return L
 def resid3(w,c,K=10):
-    L=Lmat(w,c); D=L+np.diag(Hb)
+    L=Dmat(c,np.zeros(N),np.repeat(w[:,None],N,axis=1)); D=L+np.diag(Hb)
     return np.concatenate([(L@r)[:K]-beta, (D.T@r)[:K]/r[:K]])
 for M in (1,2,3,4,6):
     def cof(x):
-        w=np.ones(N); w[:M]=x[:M]; c=np.ones((N,N)); c[0,0]=x[M]; c[0,1]=c[1,0]=x[M+1]
-        return w,c
-    x0=np.ones(M+2)
-    x=x0.copy()
-    for it in range(20):
-        r0=resid3(*cof(x))
-        J=np.array([(resid3(*cof(x+1e-6*np.eye(M+2)[i]))-r0)/1e-6 for i in range(M+2)]).T
-        x=x+np.linalg.lstsq(J,-r0,rcond=None)[0]
-    print("M",M,"resid max %.2e"%np.abs(resid3(*cof(x))).max(), "w",np.round(x[:M],3),"c00 c01",np.round(x[M:],3))
-    print("   residuals", np.round(resid3(*cof(x)),4))
+        w=np.ones(N); w[:M]=x[:M]
+        return w,sym([(0,0),(0,1)],x[M:])
+    res=lambda x: resid3(*cof(x))
+    x=fit(res,np.ones(M+2),iters=20,eps=1e-6)
+    print("M",M,"resid max %.2e"%np.abs(res(x)).max(), "w",np.round(x[:M],3),"c00 c01",np.round(x[M:],3))
+    print("   residuals", np.round(res(x),4))
