@@ -78,6 +78,13 @@ fn union(parent: &mut [u32], a: u32, b: u32) {
     }
 }
 
+/// Whether a particle of damage `d` is fully damaged: it links to nothing when fragments are cut
+/// by damage.
+#[inline]
+pub fn fully_damaged(d: f64) -> bool {
+    d >= 1.0
+}
+
 /// The fragments of `frame` among the particles `select` (all when None), with links of
 /// `link` spacings; `cut_damaged`: fully damaged particles link to nothing and belong to no
 /// fragment (`[output.fragments]` always cuts; a fragment measure with `cut_damaged = false`
@@ -119,7 +126,7 @@ pub fn find(
         if !p[..dim].iter().all(|c| c.is_finite()) {
             continue;
         }
-        if cut_damaged && damage.as_ref().is_some_and(|d| d[k] >= 1.0) {
+        if cut_damaged && damage.as_ref().is_some_and(|d| fully_damaged(d[k])) {
             damaged_mass += mass[k];
             continue;
         }

@@ -352,7 +352,7 @@ pub fn evaluate(m: &Measure, frame: &Frame) -> Result<f64, String> {
             let any_failed = || {
                 frame
                     .scalar("damage")
-                    .is_some_and(|d| d.iter().any(|&x| x >= 1.0))
+                    .is_some_and(|d| d.iter().any(|&x| crate::fragments::fully_damaged(x)))
             };
             let cuts: &[bool] = match m.cut_damaged {
                 Some(true) => &[true],
