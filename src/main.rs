@@ -93,7 +93,29 @@ enum Cmd {
         /// seconds timed per case (longer windows average out a noisy machine)
         #[arg(long, default_value_t = 2.0)]
         seconds: f64,
+        /// time each case on one thread too, just before, and print the speed-up
+        #[arg(long)]
+        speedup: bool,
+        /// an earlier run's --json (this build or another, e.g. an older commit): print this
+        /// run's rate over its rate, case by case
+        #[arg(long)]
+        against: Option<PathBuf>,
     },
+}
+
+/// An earlier `strike bench --json` file, checked to hold a list of results.
+fn read_bench_json(path: &std::path::Path) -> Result<serde_json::Value, String> {
+    let text =
+        std::fs::read_to_string(path).map_err(|e| format!("--against {}: {e}", path.display()))?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| format!("--against {}: not JSON: {e}", path.display()))?;
+    if !v.get("results").is_some_and(|r| r.is_array()) {
+        return Err(format!(
+            "--against {}: no \"results\" list (a file of `strike bench --json`?)",
+            path.display()
+        ));
+    }
+    Ok(v)
 }
 
 fn threads(n: Option<usize>) {
@@ -483,14 +505,45 @@ fn main() -> ExitCode {
             threads: t,
             plot,
             seconds,
+            speedup,
+            against,
         } => {
             threads(t);
             if !(seconds > 0.0 && seconds.is_finite()) {
                 eprintln!("error: --seconds must be a positive number, not {seconds}");
                 return ExitCode::from(2);
             }
+            // the earlier run is read before any work, so that a bad file costs nothing
+            let earlier = match against.as_deref().map(read_bench_json).transpose() {
+                Ok(e) => e,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let one = if speedup {
+                match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
+                    Ok(p) => Some(p),
+                    Err(e) => {
+                        eprintln!("error: a one-thread pool for --speedup: {e}");
+                        return ExitCode::from(1);
+                    }
+                }
+            } else {
+                None
+            };
+            let machine = bench::machine();
             println!(
-                "{:<36} {:>9} {:<10} {:>5} {:>6} {:>8} {:>9} {:>14} {:>8} {:>6} {:>7}",
+                "strike bench on {machine}; {} threads",
+                rayon::current_num_threads()
+            );
+            let extra = if speedup {
+                format!(" {:>14} {:>7}", "1-thr p-st/s", "speedup")
+            } else {
+                String::new()
+            };
+            println!(
+                "{:<36} {:>9} {:<10} {:>5} {:>6} {:>8} {:>9} {:>14} {:>8} {:>6} {:>7}{extra}",
                 "case",
                 "particles",
                 "search",
@@ -503,9 +556,13 @@ fn main() -> ExitCode {
                 "B/part",
                 "B total"
             );
-            let rows = bench::run(quick, seconds, |r| {
+            let rows = bench::run(quick, seconds, one.as_ref(), |r| {
+                let extra = match (r.one_thread_particle_steps_per_second, r.speedup) {
+                    (Some(s), Some(x)) => format!(" {s:>14.4e} {x:>7.3}"),
+                    _ => String::new(),
+                };
                 println!(
-                    "{:<36} {:>9} {:<10} {:>5} {:>6} {:>8} {:>9.3} {:>14.4e} {:>8.1} {:>6} {:>7.0}",
+                    "{:<36} {:>9} {:<10} {:>5} {:>6} {:>8} {:>9.3} {:>14.4e} {:>8.1} {:>6} {:>7.0}{extra}",
                     r.case,
                     r.particles,
                     r.search,
@@ -519,8 +576,31 @@ fn main() -> ExitCode {
                     r.memory_bytes_per_particle
                 )
             });
+            if let (Some(e), Some(path)) = (&earlier, &against) {
+                let theirs = e
+                    .get("machine")
+                    .and_then(|m| m.get("cpu"))
+                    .and_then(|c| c.as_str())
+                    .unwrap_or("not recorded");
+                println!(
+                    "against {} (its machine: {theirs}): this run's rate over that run's",
+                    path.display()
+                );
+                let ratios = bench::against(&rows, e);
+                if ratios.is_empty() {
+                    println!("  no case of this run is in that file");
+                }
+                for (k, x) in ratios {
+                    let r = &rows[k];
+                    println!(
+                        "  {:<36} {:>9} {:<10} {:>5} {:>7.3}",
+                        r.case, r.particles, r.search, r.skin, x
+                    );
+                }
+            }
             if let Some(j) = json {
                 let text = serde_json::to_string_pretty(&serde_json::json!({
+                    "machine": machine,
                     "threads": rayon::current_num_threads(),
                     "results": rows
                 }))

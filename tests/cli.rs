@@ -188,6 +188,90 @@ fn bench_takes_a_timed_window() {
     );
 }
 
+/// `strike bench` names the machine above its table and in its JSON; `--speedup` times each
+/// case on one thread too and prints the ratio; `--against` divides the rates by an earlier
+/// run's, case by case, and a file that is not such a run is refused before any work.
+#[test]
+fn bench_names_the_machine_and_gives_ratios() {
+    let dir = tmp("bench-ratios");
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("first.json");
+    let o = strike()
+        .args([
+            "bench",
+            "--quick",
+            "--seconds",
+            "0.05",
+            "--threads",
+            "2",
+            "--speedup",
+            "--json",
+        ])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let head = out.lines().next().unwrap_or_default();
+    assert!(
+        head.starts_with("strike bench on ") && head.contains("logical CPUs"),
+        "{out}"
+    );
+    assert!(out.contains("speedup"), "{out}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(
+        v["machine"]["cpu"].as_str().is_some_and(|c| !c.is_empty()),
+        "{v}"
+    );
+    let rows = v["results"].as_array().unwrap();
+    assert_eq!(rows.len(), 6);
+    for r in rows {
+        let (s, x, p) = (
+            r["one_thread_particle_steps_per_second"].as_f64().unwrap(),
+            r["speedup"].as_f64().unwrap(),
+            r["particle_steps_per_second"].as_f64().unwrap(),
+        );
+        assert!(s > 0.0 && (x - p / s).abs() <= 1e-12 * x, "{r}");
+    }
+    // the same run against itself: every case found, each ratio its own rate over the file's
+    let o = strike()
+        .args([
+            "bench",
+            "--quick",
+            "--seconds",
+            "0.05",
+            "--threads",
+            "1",
+            "--against",
+        ])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let from = out.find("against ").expect("an against table");
+    assert_eq!(
+        out[from..]
+            .lines()
+            .filter(|l| l.contains("2d block"))
+            .count(),
+        6,
+        "{out}"
+    );
+    // not a bench file: refused at once, nothing timed
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, "{\"steps\": 3}").unwrap();
+    let o = strike()
+        .args(["bench", "--quick", "--against"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("results"));
+    assert!(o.stdout.is_empty());
+}
+
 #[test]
 fn materials_name_prints_a_table_with_units_and_sources() {
     let o = strike().args(["materials", "4340-steel"]).output().unwrap();
