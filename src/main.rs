@@ -103,6 +103,11 @@ enum Cmd {
     },
 }
 
+/// "1 thread", "2 threads".
+fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
 /// An earlier `strike bench --json` file, checked to hold a list of results.
 fn read_bench_json(path: &std::path::Path) -> Result<serde_json::Value, String> {
     let text =
@@ -332,12 +337,12 @@ fn main() -> ExitCode {
             let ranks = strike::domain::world().map_or(1, |c| c.size());
             if root {
                 eprintln!(
-                    "strike: running '{}' ({}, {} bodies, end time {:e} s, {} threads{})",
+                    "strike: running '{}' ({}, {}, end time {:e} s, {}{})",
                     sc.name,
                     sc.geometry.name(),
-                    sc.bodies.len(),
+                    count(sc.bodies.len(), "body", "bodies"),
                     sc.solver.end_time,
-                    rayon::current_num_threads(),
+                    count(rayon::current_num_threads(), "thread", "threads"),
                     if ranks > 1 {
                         format!(" on each of {ranks} processes")
                     } else {
