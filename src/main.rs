@@ -539,8 +539,8 @@ fn main() -> ExitCode {
             };
             let machine = bench::machine();
             println!(
-                "strike bench on {machine}; {} threads",
-                rayon::current_num_threads()
+                "strike bench on {machine}; {}",
+                count(rayon::current_num_threads(), "thread", "threads")
             );
             let extra = if speedup {
                 format!(" {:>14} {:>7}", "1-thr p-st/s", "speedup")
